@@ -1,0 +1,34 @@
+//! The trait a co-simulation model implements; the FMI plumbing is generic over it.
+
+use model_description::{ModelInfo, Variable};
+use serde::{de::DeserializeOwned, Serialize};
+
+/// A co-simulation model. The export layer owns time, the FMI state machine, argument
+/// checking and logging; the model owns its physics.
+///
+/// The whole model value is its FMU state: `Clone` gives fmi2GetFMUstate and serde gives
+/// fmi2SerializeFMUstate, so every field that matters for a restart must be in the struct.
+pub trait CoSimModel: Sized + Clone + Send + Serialize + DeserializeOwned + 'static {
+    /// Identity, default experiment, enumerations and documentation.
+    fn info() -> &'static ModelInfo;
+
+    /// The variable table: value reference = index. Build it once (e.g. in a `OnceLock`).
+    fn variables() -> &'static [Variable<Self>];
+
+    /// A model with every variable at its start value (fmi2Instantiate and fmi2Reset).
+    fn new() -> Self;
+
+    /// fmi2SetupExperiment: the start time and the tolerance the master asks for (if any).
+    fn setup_experiment(&mut self, _start_time: f64, _tolerance: Option<f64>) {}
+
+    /// fmi2ExitInitializationMode: derive the initial state from parameters and inputs,
+    /// and check the parameters. An `Err` is logged and returned as fmi2Error.
+    fn exit_initialization(&mut self, start_time: f64) -> Result<(), String>;
+
+    /// Bring outputs up to date after inputs or parameters were set (called lazily before a
+    /// get, and before doStep, only when something was set since the last call).
+    fn calculate_values(&mut self, _time: f64) {}
+
+    /// Advance from `t` to `t + h` (`h > 0`). The hot path: must not allocate or log on success.
+    fn do_step(&mut self, t: f64, h: f64) -> Result<(), String>;
+}

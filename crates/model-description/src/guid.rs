@@ -1,0 +1,59 @@
+//! The GUID is a hash of the interface: it changes whenever a variable does.
+
+use crate::{Kind, ModelInfo, Variable};
+use std::fmt::Write;
+
+/// The canonical text of an interface that the GUID hashes.
+pub fn interface_fingerprint<M>(info: &ModelInfo, vars: &[Variable<M>]) -> String {
+    let mut s = String::new();
+    let _ = write!(
+        s,
+        "{}|{}|{}|",
+        info.model_identifier, info.model_name, info.version
+    );
+    for e in info.enumerations {
+        let _ = write!(s, "enum {}:{:?};", e.name, e.items);
+    }
+    for (vr, v) in vars.iter().enumerate() {
+        let _ = write!(
+            s,
+            "{vr}:{}:{}:{}:{:?}:{}:",
+            v.name,
+            v.causality.as_str(),
+            v.variability.as_str(),
+            v.initial.map(|i| i.as_str()),
+            v.type_name()
+        );
+        match &v.kind {
+            Kind::Real(r) => {
+                let _ = write!(
+                    s,
+                    "{:?}:{:?}:{:?}:{:?}",
+                    r.start.map(f64::to_bits),
+                    r.unit,
+                    r.min.map(f64::to_bits),
+                    r.max.map(f64::to_bits)
+                );
+            }
+            Kind::Integer(i) => {
+                let _ = write!(
+                    s,
+                    "{:?}:{:?}:{:?}:{:?}",
+                    i.start, i.min, i.max, i.enumeration
+                );
+            }
+            Kind::Boolean(b) => {
+                let _ = write!(s, "{:?}", b.start);
+            }
+        }
+        let _ = write!(s, ":{:?};", v.depends_on);
+    }
+    s
+}
+
+/// `{xxxxxxxx-xxxx-5xxx-xxxx-xxxxxxxxxxxx}`: a name-based (v5) UUID of the interface.
+pub fn guid<M>(info: &ModelInfo, vars: &[Variable<M>]) -> String {
+    let namespace = uuid::Uuid::from_u128(0x6b1f_0c2e_5a7d_4e21_9c3b_8f4a_d2e1_7c90);
+    let id = uuid::Uuid::new_v5(&namespace, interface_fingerprint(info, vars).as_bytes());
+    format!("{{{id}}}")
+}

@@ -1,0 +1,78 @@
+//! One source of truth for an FMU's interface.
+//!
+//! A model declares its variables once, as a table of [`Variable`]s that carry both the
+//! description (name, causality, unit, start, ...) and the accessors the FMI layer uses.
+//! The value reference of a variable is its index in that table. The `modelDescription.xml`,
+//! the GUID and the HTML documentation are all generated from the same table.
+
+pub mod documentation;
+pub mod guid;
+pub mod units;
+pub mod variable;
+pub mod xml;
+
+pub use documentation::documentation_html;
+pub use guid::guid;
+pub use units::{unit_definition, UnitDefinition};
+pub use variable::*;
+pub use xml::model_description_xml;
+
+/// An enumeration type declared in `TypeDefinitions` (e.g. the controller's `Mode`).
+#[derive(Debug, Clone, Copy)]
+pub struct EnumerationType {
+    pub name: &'static str,
+    pub description: &'static str,
+    /// (item name, value, description)
+    pub items: &'static [(&'static str, i32, &'static str)],
+}
+
+/// `DefaultExperiment` of the model description.
+#[derive(Debug, Clone, Copy)]
+pub struct DefaultExperiment {
+    pub start_time: f64,
+    pub stop_time: f64,
+    pub tolerance: Option<f64>,
+    pub step_size: f64,
+}
+
+/// What an FMU says about itself, apart from its variables.
+#[derive(Debug, Clone, Copy)]
+pub struct ModelInfo {
+    pub model_name: &'static str,
+    /// Also the name of the shared library and of the `.fmu` file.
+    pub model_identifier: &'static str,
+    pub description: &'static str,
+    pub author: &'static str,
+    pub version: &'static str,
+    pub license: &'static str,
+    pub default_experiment: DefaultExperiment,
+    pub enumerations: &'static [EnumerationType],
+    pub can_handle_variable_communication_step_size: bool,
+    /// HTML fragment (body content) for `documentation/index.html`: what the model is,
+    /// its assumptions and the paper it implements. The variable table is appended.
+    pub documentation_html: &'static str,
+}
+
+/// The log categories every FMU of this project declares (name, description).
+pub const LOG_CATEGORIES: &[(&str, &str)] = &[
+    (
+        "logStatusError",
+        "Errors: refused calls, invalid arguments, failed steps",
+    ),
+    (
+        "logStatusWarning",
+        "Warnings: accepted calls whose result may surprise",
+    ),
+    (
+        "logCalls",
+        "Every FMI function call (debug; never logged from doStep unless enabled)",
+    ),
+    (
+        "logEvents",
+        "Model events: initialisation, reset, state restore",
+    ),
+];
+
+/// The generating tool written into the model description.
+pub const GENERATION_TOOL: &str =
+    concat!("vpvc-fmus model-description ", env!("CARGO_PKG_VERSION"));

@@ -1,0 +1,307 @@
+//! `modelDescription.xml` (FMI 2.0, Co-Simulation), written with quick-xml in the element order
+//! the FMI 2.0 XSD prescribes.
+
+use crate::{
+    guid, units, Causality, Initial, Kind, ModelInfo, Variable, GENERATION_TOOL, LOG_CATEGORIES,
+};
+use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
+use quick_xml::Writer;
+use std::collections::BTreeSet;
+
+/// An XSD `xs:double` literal. Non-finite values are a bug in the declaration.
+fn real(v: f64) -> String {
+    assert!(v.is_finite(), "non-finite value in the model description");
+    format!("{v:?}")
+}
+
+struct Xml(Writer<Vec<u8>>);
+
+impl Xml {
+    fn open(&mut self, name: &str, attrs: &[(&str, String)]) {
+        let mut e = BytesStart::new(name);
+        for (k, v) in attrs {
+            e.push_attribute((*k, v.as_str()));
+        }
+        self.0.write_event(Event::Start(e)).expect("write to Vec");
+    }
+    fn empty(&mut self, name: &str, attrs: &[(&str, String)]) {
+        let mut e = BytesStart::new(name);
+        for (k, v) in attrs {
+            e.push_attribute((*k, v.as_str()));
+        }
+        self.0.write_event(Event::Empty(e)).expect("write to Vec");
+    }
+    fn close(&mut self, name: &str) {
+        self.0
+            .write_event(Event::End(BytesEnd::new(name)))
+            .expect("write to Vec");
+    }
+}
+
+/// The model description of a model with this info and variable table.
+pub fn model_description_xml<M>(info: &ModelInfo, vars: &[Variable<M>]) -> String {
+    let mut x = Xml(Writer::new_with_indent(Vec::new(), b' ', 2));
+    x.0.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))
+        .expect("write to Vec");
+    let b = |v: bool| {
+        if v {
+            "true".to_string()
+        } else {
+            "false".to_string()
+        }
+    };
+
+    x.open(
+        "fmiModelDescription",
+        &[
+            ("fmiVersion", "2.0".into()),
+            ("modelName", info.model_name.into()),
+            ("guid", guid(info, vars)),
+            ("description", info.description.into()),
+            ("author", info.author.into()),
+            ("version", info.version.into()),
+            ("license", info.license.into()),
+            ("generationTool", GENERATION_TOOL.into()),
+            ("variableNamingConvention", "structured".into()),
+            ("numberOfEventIndicators", "0".into()),
+        ],
+    );
+    x.empty(
+        "CoSimulation",
+        &[
+            ("modelIdentifier", info.model_identifier.into()),
+            ("needsExecutionTool", b(false)),
+            (
+                "canHandleVariableCommunicationStepSize",
+                b(info.can_handle_variable_communication_step_size),
+            ),
+            ("canInterpolateInputs", b(false)),
+            ("maxOutputDerivativeOrder", "0".into()),
+            ("canRunAsynchronuously", b(false)),
+            ("canBeInstantiatedOnlyOncePerProcess", b(false)),
+            ("canNotUseMemoryManagementFunctions", b(true)),
+            ("canGetAndSetFMUstate", b(true)),
+            ("canSerializeFMUstate", b(true)),
+            ("providesDirectionalDerivative", b(false)),
+        ],
+    );
+
+    // UnitDefinitions: exactly the units the variables use.
+    let used: BTreeSet<&str> = vars
+        .iter()
+        .filter_map(|v| match &v.kind {
+            Kind::Real(r) => r.unit,
+            _ => None,
+        })
+        .collect();
+    if !used.is_empty() {
+        x.open("UnitDefinitions", &[]);
+        for name in used {
+            let def = units::unit_definition(name).unwrap_or_else(|| panic!("unknown unit {name}"));
+            x.open("Unit", &[("name", name.into())]);
+            if let Some(base) = def.base {
+                let mut a = Vec::new();
+                for (k, e) in [
+                    ("kg", base.kg),
+                    ("m", base.m),
+                    ("s", base.s),
+                    ("A", base.a),
+                    ("rad", base.rad),
+                ] {
+                    if e != 0 {
+                        a.push((k, e.to_string()));
+                    }
+                }
+                x.empty("BaseUnit", &a);
+            }
+            for (du, factor, offset) in def.display_units {
+                let mut a = vec![("name", du.to_string()), ("factor", real(*factor))];
+                if *offset != 0.0 {
+                    a.push(("offset", real(*offset)));
+                }
+                x.empty("DisplayUnit", &a);
+            }
+            x.close("Unit");
+        }
+        x.close("UnitDefinitions");
+    }
+
+    if !info.enumerations.is_empty() {
+        x.open("TypeDefinitions", &[]);
+        for e in info.enumerations {
+            x.open(
+                "SimpleType",
+                &[
+                    ("name", e.name.into()),
+                    ("description", e.description.into()),
+                ],
+            );
+            x.open("Enumeration", &[]);
+            for (name, value, desc) in e.items {
+                x.empty(
+                    "Item",
+                    &[
+                        ("name", (*name).into()),
+                        ("value", value.to_string()),
+                        ("description", (*desc).into()),
+                    ],
+                );
+            }
+            x.close("Enumeration");
+            x.close("SimpleType");
+        }
+        x.close("TypeDefinitions");
+    }
+
+    x.open("LogCategories", &[]);
+    for (name, desc) in LOG_CATEGORIES {
+        x.empty(
+            "Category",
+            &[("name", (*name).into()), ("description", (*desc).into())],
+        );
+    }
+    x.close("LogCategories");
+
+    let d = &info.default_experiment;
+    let mut a = vec![
+        ("startTime", real(d.start_time)),
+        ("stopTime", real(d.stop_time)),
+    ];
+    if let Some(t) = d.tolerance {
+        a.push(("tolerance", real(t)));
+    }
+    a.push(("stepSize", real(d.step_size)));
+    x.empty("DefaultExperiment", &a);
+
+    x.open("ModelVariables", &[]);
+    for (vr, v) in vars.iter().enumerate() {
+        let mut a = vec![
+            ("name", v.name.to_string()),
+            ("valueReference", vr.to_string()),
+            ("description", v.description.to_string()),
+            ("causality", v.causality.as_str().to_string()),
+            ("variability", v.variability.as_str().to_string()),
+        ];
+        if let Some(i) = v.initial {
+            a.push(("initial", i.as_str().to_string()));
+        }
+        x.open("ScalarVariable", &a);
+        let start_allowed = v.initial != Some(Initial::Calculated);
+        match &v.kind {
+            Kind::Real(r) => {
+                let mut a = Vec::new();
+                if let Some(u) = r.unit {
+                    a.push(("unit", u.to_string()));
+                }
+                if let Some(u) = r.display_unit {
+                    a.push(("displayUnit", u.to_string()));
+                }
+                if let Some(m) = r.min {
+                    a.push(("min", real(m)));
+                }
+                if let Some(m) = r.max {
+                    a.push(("max", real(m)));
+                }
+                if let Some(m) = r.nominal {
+                    a.push(("nominal", real(m)));
+                }
+                if let (Some(s), true) = (r.start, start_allowed) {
+                    a.push(("start", real(s)));
+                }
+                x.empty("Real", &a);
+            }
+            Kind::Integer(i) => {
+                let mut a = Vec::new();
+                if let Some(e) = i.enumeration {
+                    a.push(("declaredType", e.to_string()));
+                }
+                if let Some(m) = i.min {
+                    a.push(("min", m.to_string()));
+                }
+                if let Some(m) = i.max {
+                    a.push(("max", m.to_string()));
+                }
+                if let (Some(s), true) = (i.start, start_allowed) {
+                    a.push(("start", s.to_string()));
+                }
+                x.empty(
+                    if i.enumeration.is_some() {
+                        "Enumeration"
+                    } else {
+                        "Integer"
+                    },
+                    &a,
+                );
+            }
+            Kind::Boolean(bv) => {
+                let mut a = Vec::new();
+                if let (Some(s), true) = (bv.start, start_allowed) {
+                    a.push(("start", b(s)));
+                }
+                x.empty("Boolean", &a);
+            }
+        }
+        x.close("ScalarVariable");
+    }
+    x.close("ModelVariables");
+
+    // ModelStructure: indices are 1-based positions in ModelVariables.
+    let index_of = |name: &str| {
+        vars.iter()
+            .position(|v| v.name == name)
+            .map(|i| i + 1)
+            .unwrap_or_else(|| panic!("unknown variable {name}"))
+    };
+    let deps_attr = |v: &Variable<M>| -> Vec<(&str, String)> {
+        match v.depends_on {
+            None => vec![],
+            Some(d) => {
+                let mut idx: Vec<usize> = d.iter().map(|n| index_of(n)).collect();
+                idx.sort_unstable();
+                let kinds = vec!["dependent"; idx.len()].join(" ");
+                let list = idx
+                    .iter()
+                    .map(|i| i.to_string())
+                    .collect::<Vec<_>>()
+                    .join(" ");
+                vec![("dependencies", list), ("dependenciesKind", kinds)]
+            }
+        }
+    };
+    x.open("ModelStructure", &[]);
+    let outputs: Vec<(usize, &Variable<M>)> = vars
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Output)
+        .collect();
+    if !outputs.is_empty() {
+        x.open("Outputs", &[]);
+        for (i, v) in &outputs {
+            let mut a = vec![("index", (i + 1).to_string())];
+            a.extend(deps_attr(v));
+            x.empty("Unknown", &a);
+        }
+        x.close("Outputs");
+    }
+    let initial_unknowns: Vec<(usize, &Variable<M>)> = vars
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| {
+            (v.causality == Causality::Output
+                && matches!(v.initial, Some(Initial::Approx | Initial::Calculated)))
+                || v.causality == Causality::CalculatedParameter
+        })
+        .collect();
+    if !initial_unknowns.is_empty() {
+        x.open("InitialUnknowns", &[]);
+        for (i, _) in &initial_unknowns {
+            x.empty("Unknown", &[("index", (i + 1).to_string())]);
+        }
+        x.close("InitialUnknowns");
+    }
+    x.close("ModelStructure");
+    x.close("fmiModelDescription");
+    let mut s = String::from_utf8(x.0.into_inner()).expect("utf-8");
+    s.push('\n');
+    s
+}
