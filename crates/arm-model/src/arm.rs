@@ -1,0 +1,266 @@
+//! Rigid-body dynamics of the planar two-link arm: paper eqs 24-25 (Lagrange), with the
+//! gravity terms of the hanging mount (arm-parameters.md 1.5).
+
+use serde::{Deserialize, Serialize};
+
+/// Masses, inertias and lengths of the two-link arm with a point-like hand.
+///
+/// Symbols as in the paper, section IV.B: link 1 (upper arm) has mass `m1`, inertia `i1`
+/// about its centre of gravity, which lies `c1` from the shoulder axis at an angle `eps_m1`
+/// off the link line; link 2 (forearm) has `m2`, `i2`, CoG `c2` along the link; the hand
+/// (`m3`, `i3`) sits at `l2` from the elbow axis; `l1` is the shoulder-elbow distance.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ArmParams {
+    pub m1: f64,
+    pub i1: f64,
+    pub c1: f64,
+    pub eps_m1: f64,
+    pub l1: f64,
+    pub m2: f64,
+    pub i2: f64,
+    pub c2: f64,
+    pub l2: f64,
+    pub m3: f64,
+    pub i3: f64,
+    pub g: f64,
+}
+
+impl Default for ArmParams {
+    /// The HyQ leg of arm-parameters.md 1.2 and 1.5, no hand.
+    fn default() -> Self {
+        ArmParams {
+            m1: 2.638,
+            i1: 0.02811,
+            // hypot(0.15074, 0.02625) and atan(0.02625 / 0.15074): the CoG offset across the link.
+            c1: 0.1530,
+            eps_m1: 0.1724,
+            l1: 0.35,
+            m2: 0.881,
+            i2: 0.01233,
+            c2: 0.1254,
+            l2: 0.341,
+            m3: 0.0,
+            i3: 0.0,
+            g: 9.81,
+        }
+    }
+}
+
+impl ArmParams {
+    /// `M2 C2 + M3 L2`: the forearm-plus-hand first moment about the elbow.
+    fn forearm_moment(&self) -> f64 {
+        self.m2 * self.c2 + self.m3 * self.l2
+    }
+
+    /// Inertia matrix `M(q)` of eqs 24-25 (symmetric, positive definite).
+    pub fn mass_matrix(&self, q: [f64; 2]) -> [[f64; 2]; 2] {
+        // Inertia of forearm + hand about the elbow axis.
+        let j2 = self.i2 + self.i3 + self.m2 * self.c2 * self.c2 + self.m3 * self.l2 * self.l2;
+        let h = self.l1 * self.forearm_moment() * q[1].cos();
+        let m11 = self.i1
+            + self.m1 * self.c1 * self.c1
+            + (self.m2 + self.m3) * self.l1 * self.l1
+            + j2
+            + 2.0 * h;
+        let m12 = j2 + h;
+        [[m11, m12], [m12, j2]]
+    }
+
+    /// Velocity (Coriolis and centrifugal) terms of eqs 24-25.
+    pub fn coriolis(&self, q: [f64; 2], qd: [f64; 2]) -> [f64; 2] {
+        let s = self.l1 * self.forearm_moment() * q[1].sin();
+        [
+            -s * (qd[1] * qd[1] + 2.0 * qd[0] * qd[1]),
+            s * qd[0] * qd[0],
+        ]
+    }
+
+    /// Holding torques `G1, G2` of the hanging mount (arm-parameters.md 1.5): the torque the
+    /// joints must supply to hold the arm still; positive for q > 0 because gravity pulls the
+    /// arm back towards q = 0.
+    pub fn gravity(&self, q: [f64; 2]) -> [f64; 2] {
+        let g2 = self.g * self.forearm_moment() * (q[0] + q[1]).sin();
+        let g1 = self.g
+            * (self.m1 * self.c1 * (q[0] + self.eps_m1).sin()
+                + (self.m2 + self.m3) * self.l1 * q[0].sin())
+            + g2;
+        [g1, g2]
+    }
+
+    /// Potential energy of the hanging arm relative to the pivot height (`dV/dq = G`).
+    pub fn potential_energy(&self, q: [f64; 2]) -> f64 {
+        -self.g
+            * (self.m1 * self.c1 * (q[0] + self.eps_m1).cos()
+                + (self.m2 + self.m3) * self.l1 * q[0].cos()
+                + self.forearm_moment() * (q[0] + q[1]).cos())
+    }
+
+    /// Kinetic energy `qd' M(q) qd / 2`.
+    pub fn kinetic_energy(&self, q: [f64; 2], qd: [f64; 2]) -> f64 {
+        let m = self.mass_matrix(q);
+        0.5 * (m[0][0] * qd[0] * qd[0] + 2.0 * m[0][1] * qd[0] * qd[1] + m[1][1] * qd[1] * qd[1])
+    }
+
+    /// Joint torques for a motion: `tau = M qdd + C + G` (eqs 24-25, hanging mount).
+    pub fn inverse_dynamics(&self, q: [f64; 2], qd: [f64; 2], qdd: [f64; 2]) -> [f64; 2] {
+        let m = self.mass_matrix(q);
+        let c = self.coriolis(q, qd);
+        let g = self.gravity(q);
+        [
+            m[0][0] * qdd[0] + m[0][1] * qdd[1] + c[0] + g[0],
+            m[1][0] * qdd[0] + m[1][1] * qdd[1] + c[1] + g[1],
+        ]
+    }
+
+    /// Joint accelerations under joint torques: `qdd = M^-1 (tau - C - G)`, the 2x2 system
+    /// solved by Cramer's rule (M is positive definite for any physical parameter set).
+    pub fn forward_dynamics(&self, q: [f64; 2], qd: [f64; 2], tau: [f64; 2]) -> [f64; 2] {
+        let m = self.mass_matrix(q);
+        let c = self.coriolis(q, qd);
+        let g = self.gravity(q);
+        let r0 = tau[0] - c[0] - g[0];
+        let r1 = tau[1] - c[1] - g[1];
+        let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
+        [
+            (m[1][1] * r0 - m[0][1] * r1) / det,
+            (m[0][0] * r1 - m[1][0] * r0) / det,
+        ]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const QS: [[f64; 2]; 5] = [
+        [0.0, 0.0],
+        [-1.0, 1.2],
+        [0.3, 2.2],
+        [-0.5, 0.9],
+        [0.35, 0.3],
+    ];
+
+    #[test]
+    fn default_cog_matches_hyq_offsets() {
+        let p = ArmParams::default();
+        assert!((p.c1 - 0.15074f64.hypot(0.02625)).abs() < 1e-4);
+        assert!((p.eps_m1 - (0.02625f64 / 0.15074).atan()).abs() < 1e-4);
+    }
+
+    #[test]
+    fn mass_matrix_symmetric_positive_definite() {
+        let p = ArmParams {
+            m3: 1.0,
+            i3: 1e-3,
+            ..ArmParams::default()
+        };
+        for q in QS {
+            let m = p.mass_matrix(q);
+            assert_eq!(m[0][1], m[1][0]);
+            assert!(m[0][0] > 0.0 && m[1][1] > 0.0);
+            assert!(m[0][0] * m[1][1] - m[0][1] * m[1][0] > 0.0);
+        }
+        // Upper-arm inertia about the shoulder: I1 + m1 C1^2 = 0.089871 (robotlib), plus
+        // the forearm's share at q2 = 0: a fully stretched arm is the hardest to swing.
+        let m0 = ArmParams::default().mass_matrix([0.0, 0.0]);
+        let m90 = ArmParams::default().mass_matrix([0.0, std::f64::consts::FRAC_PI_2]);
+        assert!(m0[0][0] > m90[0][0]);
+        assert!((m0[1][1] - (0.01233 + 0.881 * 0.1254 * 0.1254)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn inverse_forward_round_trip() {
+        let p = ArmParams {
+            m3: 0.7,
+            ..ArmParams::default()
+        };
+        for (k, q) in QS.iter().enumerate() {
+            let qd = [0.4 - 0.3 * k as f64, 1.1 * k as f64 - 2.0];
+            let qdd = [3.0 - k as f64, -5.0 + 2.5 * k as f64];
+            let tau = p.inverse_dynamics(*q, qd, qdd);
+            let back = p.forward_dynamics(*q, qd, tau);
+            for j in 0..2 {
+                assert!((back[j] - qdd[j]).abs() < 1e-9 * (1.0 + qdd[j].abs()));
+            }
+        }
+    }
+
+    #[test]
+    fn gravity_pulls_hanging_arm_back_to_zero() {
+        let p = ArmParams::default();
+        // Straight down: only the upper arm's across-link CoG offset loads the shoulder,
+        // G1 = g M1 C1 sin(eps_m1) = 9.81 * 2.638 * 0.1530 * 0.17155 = 0.6792 N m.
+        let g0 = p.gravity([0.0, 0.0]);
+        assert!((g0[0] - 0.6792).abs() < 1e-3, "{}", g0[0]);
+        assert_eq!(g0[1], 0.0);
+        // Raised forward (q1 > 0): holding needs positive torque; released, it falls back.
+        let g = p.gravity([0.5, 0.0]);
+        assert!(g[0] > 0.0 && g[1] > 0.0);
+        let qdd = p.forward_dynamics([0.5, 0.0], [0.0, 0.0], [0.0, 0.0]);
+        assert!(qdd[0] < 0.0);
+        let g = p.gravity([-0.5, -0.2]);
+        assert!(g[0] < 0.0 && g[1] < 0.0);
+        // Horizontal forearm at q1 = 0, q2 = 90 deg: G2 = g M2 C2 exactly.
+        let g = p.gravity([0.0, std::f64::consts::FRAC_PI_2]);
+        assert!((g[1] - 9.81 * 0.881 * 0.1254).abs() < 1e-12);
+        // G is the gradient of the potential energy.
+        for q in QS {
+            let e = 1e-6;
+            let d0 = (p.potential_energy([q[0] + e, q[1]]) - p.potential_energy([q[0] - e, q[1]]))
+                / (2.0 * e);
+            let d1 = (p.potential_energy([q[0], q[1] + e]) - p.potential_energy([q[0], q[1] - e]))
+                / (2.0 * e);
+            let g = p.gravity(q);
+            assert!((d0 - g[0]).abs() < 1e-7 && (d1 - g[1]).abs() < 1e-7);
+        }
+    }
+
+    fn rk4(p: &ArmParams, s: [f64; 4], h: f64) -> [f64; 4] {
+        let f = |s: [f64; 4]| {
+            let a = p.forward_dynamics([s[0], s[1]], [s[2], s[3]], [0.0, 0.0]);
+            [s[2], s[3], a[0], a[1]]
+        };
+        let add = |s: [f64; 4], k: [f64; 4], c: f64| {
+            [
+                s[0] + c * k[0],
+                s[1] + c * k[1],
+                s[2] + c * k[2],
+                s[3] + c * k[3],
+            ]
+        };
+        let k1 = f(s);
+        let k2 = f(add(s, k1, h / 2.0));
+        let k3 = f(add(s, k2, h / 2.0));
+        let k4 = f(add(s, k3, h));
+        let mut out = s;
+        for i in 0..4 {
+            out[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+        out
+    }
+
+    #[test]
+    fn free_swing_conserves_energy() {
+        // A chaotic double-pendulum swing from a raised pose: any error in the Coriolis
+        // terms or their consistency with M(q) and G(q) shows up as an energy drift.
+        let p = ArmParams {
+            m3: 0.5,
+            i3: 2e-4,
+            ..ArmParams::default()
+        };
+        let energy = |s: [f64; 4]| {
+            p.kinetic_energy([s[0], s[1]], [s[2], s[3]]) + p.potential_energy([s[0], s[1]])
+        };
+        let mut s = [1.2, 0.8, 0.0, 1.0];
+        let e0 = energy(s);
+        let scale = p.potential_energy([0.0, 0.0]).abs();
+        let mut max_swing: f64 = 0.0;
+        for _ in 0..20_000 {
+            s = rk4(&p, s, 1e-4);
+            max_swing = max_swing.max(s[3].abs());
+        }
+        assert!(max_swing > 1.0, "the arm must actually swing");
+        let drift = (energy(s) - e0).abs() / scale;
+        assert!(drift < 1e-7, "relative energy drift {drift}");
+    }
+}
