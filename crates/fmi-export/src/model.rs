@@ -29,6 +29,12 @@ pub trait CoSimModel: Sized + Clone + Send + Serialize + DeserializeOwned + 'sta
     /// get, and before doStep, only when something was set since the last call).
     fn calculate_values(&mut self, _time: f64) {}
 
+    /// Checks a state restored by fmi2DeSerializeFMUstate (e.g. finite, within physical
+    /// ranges) before it is accepted.
+    fn check_state(&self) -> Result<(), String> {
+        Ok(())
+    }
+
     /// Advance from `t` to `t + h` (`h > 0`). The hot path: must not allocate or log on success.
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), String>;
 }

@@ -1,0 +1,98 @@
+//! FMU states: snapshots of an instance, and their versioned byte encoding.
+//!
+//! Encoding: magic `VPVCFMUS`, format version (u32 LE), GUID (u16 LE length + bytes),
+//! payload length (u64 LE), payload (postcard), CRC-32 of everything before it (u32 LE).
+//! Foreign, truncated or corrupted bytes are rejected before anything is decoded.
+
+use crate::state::State;
+use serde::{Deserialize, Serialize};
+
+pub const MAGIC: &[u8; 8] = b"VPVCFMUS";
+pub const FORMAT_VERSION: u32 = 1;
+
+/// Everything an instance needs to continue from a saved point.
+#[derive(Clone, Serialize, Deserialize)]
+pub struct Snapshot<M> {
+    pub model: M,
+    pub time: f64,
+    pub start_time: f64,
+    pub state: State,
+    pub last_successful_time: f64,
+    pub dirty: bool,
+}
+
+pub fn encode<M: Serialize>(snapshot: &Snapshot<M>, guid: &str) -> Result<Vec<u8>, String> {
+    let payload =
+        postcard::to_stdvec(snapshot).map_err(|e| format!("cannot encode the FMU state: {e}"))?;
+    let mut out = Vec::with_capacity(8 + 4 + 2 + guid.len() + 8 + payload.len() + 4);
+    out.extend_from_slice(MAGIC);
+    out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+    out.extend_from_slice(&(guid.len() as u16).to_le_bytes());
+    out.extend_from_slice(guid.as_bytes());
+    out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+    out.extend_from_slice(&payload);
+    let crc = crc32fast::hash(&out);
+    out.extend_from_slice(&crc.to_le_bytes());
+    Ok(out)
+}
+
+fn take<'a>(bytes: &mut &'a [u8], n: usize, what: &str) -> Result<&'a [u8], String> {
+    if bytes.len() < n {
+        return Err(format!("serialized FMU state is truncated (in the {what})"));
+    }
+    let (head, tail) = bytes.split_at(n);
+    *bytes = tail;
+    Ok(head)
+}
+
+pub fn decode<M: for<'de> Deserialize<'de>>(
+    bytes: &[u8],
+    guid: &str,
+) -> Result<Snapshot<M>, String> {
+    let mut rest = bytes;
+    if take(&mut rest, 8, "header")? != MAGIC {
+        return Err(
+            "these bytes are not a serialized FMU state of this project (wrong magic)".into(),
+        );
+    }
+    let version = u32::from_le_bytes(take(&mut rest, 4, "header")?.try_into().expect("4 bytes"));
+    if version != FORMAT_VERSION {
+        return Err(format!("serialized FMU state has format version {version}, this FMU reads version {FORMAT_VERSION}"));
+    }
+    let glen =
+        u16::from_le_bytes(take(&mut rest, 2, "header")?.try_into().expect("2 bytes")) as usize;
+    let g = take(&mut rest, glen, "GUID")?;
+    if g != guid.as_bytes() {
+        return Err(format!(
+            "serialized FMU state belongs to another FMU (GUID {}, expected {guid})",
+            String::from_utf8_lossy(g)
+        ));
+    }
+    let plen = u64::from_le_bytes(take(&mut rest, 8, "header")?.try_into().expect("8 bytes"));
+    let plen = usize::try_from(plen)
+        .map_err(|_| "serialized FMU state has an impossible length".to_string())?;
+    let payload = take(&mut rest, plen, "payload")?;
+    let crc_bytes = take(&mut rest, 4, "checksum")?;
+    if !rest.is_empty() {
+        return Err(format!(
+            "serialized FMU state has {} unexpected trailing bytes",
+            rest.len()
+        ));
+    }
+    let crc = u32::from_le_bytes(crc_bytes.try_into().expect("4 bytes"));
+    if crc != crc32fast::hash(&bytes[..bytes.len() - 4]) {
+        return Err("serialized FMU state is corrupted (checksum mismatch)".into());
+    }
+    let (snap, extra): (Snapshot<M>, &[u8]) = postcard::take_from_bytes(payload)
+        .map_err(|e| format!("serialized FMU state cannot be decoded: {e}"))?;
+    if !extra.is_empty() {
+        return Err("serialized FMU state payload has trailing bytes".into());
+    }
+    if !(snap.time.is_finite()
+        && snap.start_time.is_finite()
+        && snap.last_successful_time.is_finite())
+    {
+        return Err("serialized FMU state holds a non-finite time".into());
+    }
+    Ok(snap)
+}

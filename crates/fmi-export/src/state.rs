@@ -1,0 +1,77 @@
+//! The FMI 2.0 Co-Simulation state machine: which call is legal in which state.
+//! The masks follow the Modelica Reference-FMUs (fmi2Functions.c).
+
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[repr(u16)]
+pub enum State {
+    Instantiated = 1 << 1,
+    InitializationMode = 1 << 2,
+    StepComplete = 1 << 5,
+    StepInProgress = 1 << 6,
+    StepFailed = 1 << 7,
+    StepCanceled = 1 << 8,
+    Terminated = 1 << 9,
+    Error = 1 << 10,
+}
+
+impl State {
+    pub fn bit(self) -> u16 {
+        self as u16
+    }
+}
+
+use State::*;
+
+const fn m(states: &[State]) -> u16 {
+    let mut bits = 0;
+    let mut i = 0;
+    while i < states.len() {
+        bits |= states[i] as u16;
+        i += 1;
+    }
+    bits
+}
+
+pub const ANY: u16 = m(&[
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepInProgress,
+    StepFailed,
+    StepCanceled,
+    Terminated,
+    Error,
+]);
+/// FreeInstance, Reset and the FMU-state functions.
+pub const NOT_IN_PROGRESS: u16 = m(&[
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    StepCanceled,
+    Terminated,
+    Error,
+]);
+pub const SETUP_EXPERIMENT: u16 = m(&[Instantiated]);
+pub const ENTER_INITIALIZATION: u16 = m(&[Instantiated]);
+pub const EXIT_INITIALIZATION: u16 = m(&[InitializationMode]);
+pub const TERMINATE: u16 = m(&[StepComplete, StepFailed]);
+pub const GET: u16 = m(&[
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    StepCanceled,
+    Terminated,
+    Error,
+]);
+pub const SET_REAL: u16 = m(&[Instantiated, InitializationMode, StepComplete]);
+pub const SET_OTHER: u16 = m(&[Instantiated, InitializationMode, StepComplete]);
+pub const DIRECTIONAL_DERIVATIVE: u16 = GET;
+pub const SET_INPUT_DERIVATIVES: u16 = m(&[Instantiated, InitializationMode, StepComplete]);
+pub const GET_OUTPUT_DERIVATIVES: u16 =
+    m(&[StepComplete, StepFailed, StepCanceled, Terminated, Error]);
+pub const DO_STEP: u16 = m(&[StepComplete]);
+pub const CANCEL_STEP: u16 = m(&[StepInProgress]);
+pub const GET_STATUS: u16 = m(&[StepComplete, StepInProgress, StepFailed, Terminated]);
