@@ -1,1 +1,284 @@
-fn main() {}
+//! `cargo xtask fmu | test | paper`: everything a fresh machine needs, in one place.
+//!
+//! - `fmu`: installs libclang if missing (fmi-sys runs bindgen), builds both FMUs in release
+//!   mode, writes their model descriptions from the same Rust declaration (the `describe-*`
+//!   binaries) and zips them into `target/fmu/<id>.fmu`.
+//! - `test`: `fmu`, then every Rust test, then the Python checks (fmpy) in a venv it makes.
+//! - `paper`: `fmu`, then the paper's campaign with the harness, into `results/`.
+
+use clap::{Parser, Subcommand};
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// The FMUs: (model identifier, cargo package).
+const FMUS: &[(&str, &str)] = &[
+    ("arm_controller", "fmu-controller"),
+    ("arm_plant", "fmu-plant"),
+];
+
+#[derive(Parser)]
+#[command(about = "Build, package, test and run the VPVC FMUs")]
+struct Cli {
+    #[command(subcommand)]
+    cmd: Cmd,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Build both FMUs and package them into target/fmu/.
+    Fmu,
+    /// Package the FMUs, run all Rust tests, then the fmpy checks.
+    Test {
+        /// Skip the Rust tests (run only the FMU checks in Python).
+        #[arg(long)]
+        python_only: bool,
+    },
+    /// Package the FMUs and run the paper's experiments (report in results/).
+    Paper {
+        /// Output directory.
+        #[arg(long, default_value = "results")]
+        out: PathBuf,
+        /// Parallel runs.
+        #[arg(long)]
+        jobs: Option<usize>,
+    },
+}
+
+type Result<T> = std::result::Result<T, String>;
+
+fn main() {
+    let cli = Cli::parse();
+    let r = match cli.cmd {
+        Cmd::Fmu => package().map(|_| ()),
+        Cmd::Test { python_only } => test(python_only),
+        Cmd::Paper { out, jobs } => paper(&out, jobs),
+    };
+    if let Err(e) = r {
+        eprintln!("xtask: {e}");
+        std::process::exit(1);
+    }
+}
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("workspace root")
+        .to_path_buf()
+}
+
+fn target_dir() -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root().join("target"))
+}
+
+fn run(cmd: &mut Command) -> Result<()> {
+    eprintln!("xtask: running {cmd:?}");
+    let status = cmd
+        .status()
+        .map_err(|e| format!("cannot start {cmd:?}: {e}"))?;
+    if status.success() {
+        Ok(())
+    } else {
+        Err(format!("{cmd:?} failed with {status}"))
+    }
+}
+
+fn cargo() -> Command {
+    let mut c = Command::new(std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into()));
+    c.current_dir(root());
+    c
+}
+
+/// The directory holding libclang.so, installing Debian's libclang-dev if there is none.
+fn ensure_libclang() -> Result<PathBuf> {
+    fn find() -> Option<PathBuf> {
+        if let Some(p) = std::env::var_os("LIBCLANG_PATH").map(PathBuf::from) {
+            if p.is_dir() {
+                return Some(p);
+            }
+        }
+        let mut dirs: Vec<PathBuf> = fs::read_dir("/usr/lib")
+            .ok()?
+            .flatten()
+            .map(|e| e.path())
+            .filter(|p| {
+                p.file_name()
+                    .is_some_and(|n| n.to_string_lossy().starts_with("llvm-"))
+            })
+            .map(|p| p.join("lib"))
+            .collect();
+        dirs.sort();
+        dirs.push("/usr/lib/x86_64-linux-gnu".into());
+        dirs.into_iter().rev().find(|d| {
+            fs::read_dir(d)
+                .map(|rd| {
+                    rd.flatten().any(|e| {
+                        e.file_name().to_string_lossy().starts_with("libclang")
+                            && e.file_name().to_string_lossy().contains(".so")
+                    })
+                })
+                .unwrap_or(false)
+        })
+    }
+    if let Some(p) = find() {
+        return Ok(p);
+    }
+    eprintln!("xtask: libclang not found (fmi-sys needs it for bindgen); installing libclang-dev");
+    let sudo: &[&str] = if is_root() { &[] } else { &["sudo"] };
+    let apt = |args: &[&str]| {
+        let mut v: Vec<&str> = sudo.to_vec();
+        v.push("apt-get");
+        v.extend_from_slice(args);
+        let mut c = Command::new(v[0]);
+        c.args(&v[1..]).env("DEBIAN_FRONTEND", "noninteractive");
+        run(&mut c)
+    };
+    apt(&["update", "-qq"])?;
+    apt(&["install", "-y", "-qq", "libclang-dev"])?;
+    find().ok_or_else(|| {
+        "libclang-dev installed but libclang.so still not found; set LIBCLANG_PATH".to_string()
+    })
+}
+
+fn is_root() -> bool {
+    Command::new("id")
+        .arg("-u")
+        .output()
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim() == "0")
+        .unwrap_or(false)
+}
+
+/// A cargo command with LIBCLANG_PATH set.
+fn cargo_with_clang() -> Result<Command> {
+    let lib = ensure_libclang()?;
+    let mut c = cargo();
+    c.env("LIBCLANG_PATH", lib);
+    Ok(c)
+}
+
+/// Builds and packages both FMUs; returns their paths.
+fn package() -> Result<Vec<PathBuf>> {
+    let mut build = cargo_with_clang()?;
+    build.args(["build", "--release"]);
+    for (_, pkg) in FMUS {
+        build.args(["-p", pkg]);
+    }
+    run(&mut build)?;
+    let release = target_dir().join("release");
+    let out_dir = target_dir().join("fmu");
+    fs::create_dir_all(&out_dir).map_err(|e| format!("{}: {e}", out_dir.display()))?;
+    let mut paths = Vec::new();
+    for (id, _) in FMUS {
+        let staging = target_dir().join("fmu-staging").join(id);
+        let _ = fs::remove_dir_all(&staging);
+        fs::create_dir_all(&staging).map_err(|e| e.to_string())?;
+        run(Command::new(release.join(format!("describe-{id}"))).arg(&staging))?;
+        let so = release.join(format!("lib{id}.so"));
+        let fmu = out_dir.join(format!("{id}.fmu"));
+        write_fmu(&fmu, &staging, &so, id)?;
+        eprintln!("xtask: wrote {}", fmu.display());
+        paths.push(fmu);
+    }
+    Ok(paths)
+}
+
+fn write_fmu(fmu: &Path, staging: &Path, so: &Path, id: &str) -> Result<()> {
+    let tmp = fmu.with_extension("fmu.part");
+    let file = fs::File::create(&tmp).map_err(|e| format!("{}: {e}", tmp.display()))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let opts = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated);
+    let entries = [
+        (
+            "modelDescription.xml".to_string(),
+            staging.join("modelDescription.xml"),
+        ),
+        (
+            "documentation/index.html".to_string(),
+            staging.join("documentation").join("index.html"),
+        ),
+        (format!("binaries/linux64/{id}.so"), so.to_path_buf()),
+    ];
+    for (name, src) in entries {
+        let bytes = fs::read(&src).map_err(|e| format!("{}: {e}", src.display()))?;
+        zip.start_file(name, opts).map_err(|e| e.to_string())?;
+        zip.write_all(&bytes).map_err(|e| e.to_string())?;
+    }
+    zip.finish().map_err(|e| e.to_string())?;
+    // Renamed into place only when complete, so a failed run never leaves a half FMU.
+    fs::rename(&tmp, fmu).map_err(|e| e.to_string())
+}
+
+/// A venv with the Python test requirements, made (or refreshed) when needed.
+fn python_env() -> Result<PathBuf> {
+    let venv = target_dir().join("py-venv");
+    let req = root().join("tests").join("python").join("requirements.txt");
+    let wanted = fs::read_to_string(&req).map_err(|e| format!("{}: {e}", req.display()))?;
+    let stamp = venv.join("requirements.installed");
+    let python = venv.join("bin").join("python");
+    if python.exists() && fs::read_to_string(&stamp).ok().as_deref() == Some(wanted.as_str()) {
+        return Ok(python);
+    }
+    if !python.exists() {
+        run(Command::new("python3").args(["-m", "venv"]).arg(&venv))?;
+    }
+    run(Command::new(&python)
+        .args([
+            "-m",
+            "pip",
+            "install",
+            "--quiet",
+            "--disable-pip-version-check",
+            "-r",
+        ])
+        .arg(&req))?;
+    fs::write(&stamp, wanted).map_err(|e| e.to_string())?;
+    Ok(python)
+}
+
+fn test(python_only: bool) -> Result<()> {
+    let fmus = package()?;
+    if !python_only {
+        let mut t = cargo_with_clang()?;
+        t.args(["test", "--release", "--workspace"])
+            .env("VPVC_FMU_DIR", target_dir().join("fmu"));
+        run(&mut t)?;
+    }
+    let python = python_env()?;
+    // The Python suite runs `fmpy validate` on each FMU, then drives them through FMU2Slave.
+    eprintln!(
+        "xtask: checking {} with fmpy",
+        fmus.iter()
+            .map(|f| f.display().to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    run(Command::new(&python)
+        .args(["-m", "pytest", "-q", "tests/python"])
+        .current_dir(root())
+        .env("VPVC_FMU_DIR", target_dir().join("fmu")))
+}
+
+fn paper(out: &Path, jobs: Option<usize>) -> Result<()> {
+    package()?;
+    let mut c = cargo_with_clang()?;
+    c.args([
+        "run",
+        "--release",
+        "-p",
+        "harness",
+        "--",
+        "paper",
+        "--fmu-dir",
+    ])
+    .arg(target_dir().join("fmu"))
+    .arg("--out")
+    .arg(root().join(out));
+    if let Some(j) = jobs {
+        c.args(["--jobs", &j.to_string()]);
+    }
+    run(&mut c)
+}

@@ -333,3 +333,35 @@ macro_rules! export_fmu {
         }
     };
 }
+
+/// Writes `modelDescription.xml` and `documentation/index.html` of model `M` into `dir`:
+/// the packaging step runs this from a small binary linked with the same declaration as the
+/// FMU, so the description cannot drift from the binary.
+pub fn write_description<M: CoSimModel>(dir: &std::path::Path) -> std::io::Result<()> {
+    let info = M::info();
+    let vars = M::variables();
+    model_description::check_table(vars, info.enumerations)
+        .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, e))?;
+    std::fs::create_dir_all(dir.join("documentation"))?;
+    std::fs::write(
+        dir.join("modelDescription.xml"),
+        model_description::model_description_xml(info, vars),
+    )?;
+    std::fs::write(
+        dir.join("documentation").join("index.html"),
+        model_description::documentation_html(info, vars),
+    )?;
+    Ok(())
+}
+
+/// `main` of a describe binary: `describe OUT_DIR`.
+pub fn describe_main<M: CoSimModel>() {
+    let Some(dir) = std::env::args_os().nth(1) else {
+        eprintln!("usage: describe OUT_DIR");
+        std::process::exit(2);
+    };
+    if let Err(e) = write_description::<M>(std::path::Path::new(&dir)) {
+        eprintln!("describe {}: {e}", M::info().model_identifier);
+        std::process::exit(1);
+    }
+}

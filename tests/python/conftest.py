@@ -1,0 +1,102 @@
+"""Fixtures for the fmpy checks of the packaged FMUs (built by `cargo xtask fmu`)."""
+
+import ctypes
+import os
+import pathlib
+import shutil
+import tempfile
+
+import pytest
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
+from fmpy.logging import addLoggerProxy
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+FMU_DIR = pathlib.Path(os.environ.get("VPVC_FMU_DIR", ROOT / "target" / "fmu"))
+
+
+def _fmu_path(name):
+    path = FMU_DIR / f"{name}.fmu"
+    if not path.exists():
+        pytest.fail(f"{path} is missing: run `cargo xtask fmu` first")
+    return path
+
+
+@pytest.fixture(scope="session")
+def controller_fmu():
+    return _fmu_path("arm_controller")
+
+
+@pytest.fixture(scope="session")
+def plant_fmu():
+    return _fmu_path("arm_plant")
+
+
+@pytest.fixture(scope="session", params=["arm_controller", "arm_plant"])
+def any_fmu(request):
+    return _fmu_path(request.param)
+
+
+class Loaded:
+    """An extracted FMU with its model description, able to create logged instances."""
+
+    def __init__(self, path):
+        self.path = path
+        self.md = read_model_description(str(path))
+        self.dir = extract(str(path), unzipdir=tempfile.mkdtemp(prefix="vpvc-"))
+        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
+        self.var = {v.name: v for v in self.md.modelVariables}
+        self.messages = []
+        self._callbacks = []
+
+    def slave(self, name="instance", logging_on=False):
+        messages = self.messages
+
+        def log(env, instance, status, category, message):
+            messages.append((instance.decode(), status, category.decode(), message.decode()))
+
+        callbacks = fmi2CallbackFunctions()
+        callbacks.logger = fmi2CallbackLoggerTYPE(log)
+        addLoggerProxy(ctypes.byref(callbacks))  # formats the printf-style message
+        self._callbacks.append((callbacks, log))  # keep alive
+        s = FMU2Slave(
+            guid=self.md.guid,
+            unzipDirectory=self.dir,
+            modelIdentifier=self.md.coSimulation.modelIdentifier,
+            instanceName=name,
+        )
+        s.instantiate(callbacks=callbacks, loggingOn=logging_on)
+        return s
+
+    def errors(self, instance):
+        return [m for (i, st, c, m) in self.messages if i == instance and st >= 3]
+
+    def cleanup(self):
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+
+@pytest.fixture
+def loaded(any_fmu):
+    fmu = Loaded(any_fmu)
+    yield fmu
+    fmu.cleanup()
+
+
+@pytest.fixture
+def controller(controller_fmu):
+    fmu = Loaded(controller_fmu)
+    yield fmu
+    fmu.cleanup()
+
+
+@pytest.fixture
+def plant(plant_fmu):
+    fmu = Loaded(plant_fmu)
+    yield fmu
+    fmu.cleanup()
+
+
+def initialise(slave, start=0.0):
+    slave.setupExperiment(startTime=start)
+    slave.enterInitializationMode()
+    slave.exitInitializationMode()
