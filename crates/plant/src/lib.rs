@@ -1,1 +1,23 @@
+//! The electrohydraulic two-axis arm of the VPVC paper (the `arm_plant` FMU's model).
+//!
+//! One module per component, Hopsan-like: [`valve`] (spool and four lands, using the
+//! regularised [`orifice`]), [`cylinder`] (chambers, friction, end stops), [`supply`]
+//! (pump flow, hose, relief), [`motor`] (servomotor, speed loop, current limit), [`arm`]
+//! (rigid-body dynamics and cylinder kinematics from `arm_model`); [`model`] couples them
+//! into one state vector integrated by [`integrator`] (Dormand-Prince 5(4)); [`energy`]
+//! accounts the powers; [`variables`] is the FMI table.
 
+pub mod arm;
+pub mod cylinder;
+pub mod energy;
+pub mod integrator;
+pub mod model;
+pub mod motor;
+pub mod orifice;
+pub mod params;
+pub mod supply;
+pub mod valve;
+pub mod variables;
+
+pub use model::{Inputs, Outputs, Plant};
+pub use params::Params;

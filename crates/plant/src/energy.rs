@@ -1,0 +1,121 @@
+//! Energy accounting: the powers of the plant and their integrals.
+//!
+//! All pressures are gauge; the tank is at 0 Pa, the return line at `Pr`. A power balance
+//! on the supply node and the four chambers (sum of `p Q` over each node's ports, with
+//! `(V/B) dp/dt` from continuity) gives, at every instant,
+//!
+//!   pump = throttling + leakage + relief + actuator + return line + cavitation
+//!          + d/dt (stored compression energy)
+//!
+//! - pump: `PS Dp w`, the pump's geometric output (its leakage is in `leakage`);
+//! - throttling: `sum dP Q` over the metering lands (>= 0 with the regularised root);
+//! - leakage: the laminar valve leakage `sum dP Q`, piston leakage `(PA-PB) Q`, and the
+//!   pump's `PS Clp PS`;
+//! - relief: `PS Q_relief` (to tank);
+//! - actuator: `F v` per cylinder, the work the oil does on the rods;
+//! - return line: `Pr Q_T`, what the return line's back pressure dissipates;
+//! - cavitation: `-p_floor Q_vapour`, the work of forming vapour at the floor (0 when the
+//!   floor is 0 Pa gauge);
+//! - stored: `Vps PS^2 / (2B)` for the hose (constant volume, from the state) plus
+//!   `int p (V/B) dp` for the chambers (integrated, since their volume moves).
+//!
+//! Separately: the paper's metric, `hydraulic_power = PS sum Q_i` with `Q_i` the actuator's
+//! flow from its motion (`Ap v` extending, `Ar |v|` retracting, no leakage), and
+//! `valve_power = PS *` all the flow the valves draw (leakage included), and the motor's
+//! electrical power.
+
+use serde::{Deserialize, Serialize};
+
+/// Instantaneous powers, W.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Powers {
+    pub hydraulic: f64,
+    pub valve: f64,
+    pub pump: f64,
+    pub throttling: f64,
+    pub leakage: f64,
+    pub relief: f64,
+    pub actuator: f64,
+    pub return_line: f64,
+    pub cavitation: f64,
+    /// Rate of change of the chambers' compression energy.
+    pub chamber_storage: f64,
+    pub electrical: f64,
+}
+
+/// Number of energy integrals in the state vector.
+pub const N_ENERGY: usize = 11;
+
+impl Powers {
+    /// In the order of [`Energies`] fields, for the state vector.
+    #[inline]
+    pub fn to_array(&self) -> [f64; N_ENERGY] {
+        [
+            self.hydraulic,
+            self.valve,
+            self.pump,
+            self.throttling,
+            self.leakage,
+            self.relief,
+            self.actuator,
+            self.return_line,
+            self.cavitation,
+            self.chamber_storage,
+            self.electrical,
+        ]
+    }
+}
+
+/// Energies since the start of the simulation, J.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Energies {
+    pub hydraulic: f64,
+    pub valve: f64,
+    pub pump: f64,
+    pub throttling: f64,
+    pub leakage: f64,
+    pub relief: f64,
+    pub actuator: f64,
+    pub return_line: f64,
+    pub cavitation: f64,
+    pub chamber_storage: f64,
+    pub electrical: f64,
+}
+
+impl Energies {
+    pub fn from_array(e: &[f64]) -> Self {
+        Energies {
+            hydraulic: e[0],
+            valve: e[1],
+            pump: e[2],
+            throttling: e[3],
+            leakage: e[4],
+            relief: e[5],
+            actuator: e[6],
+            return_line: e[7],
+            cavitation: e[8],
+            chamber_storage: e[9],
+            electrical: e[10],
+        }
+    }
+
+    /// Pump energy minus everything it went into; `supply_storage` is the change of the
+    /// hose's compression energy. Zero for an exact balance.
+    pub fn balance_residual(&self, supply_storage: f64) -> f64 {
+        self.pump
+            - (self.throttling
+                + self.leakage
+                + self.relief
+                + self.actuator
+                + self.return_line
+                + self.cavitation
+                + self.chamber_storage
+                + supply_storage)
+    }
+}
+
+/// Compression energy of a constant volume `v` at pressure `p`: `V p^2 / (2B)`.
+#[inline]
+pub fn compression_energy(volume: f64, bulk: f64, p: f64) -> f64 {
+    volume * p * p / (2.0 * bulk)
+}

@@ -1,0 +1,468 @@
+//! The plant: its state vector, the derivative function that couples the components, and
+//! the co-simulation trait.
+
+use crate::arm::Arm;
+use crate::cylinder::pressure_rate;
+use crate::energy::{compression_energy, Energies, Powers, N_ENERGY};
+use crate::integrator::{Dopri5, Tolerance};
+use crate::params::Params;
+use crate::valve::{project_spool, spool_derivatives, valve_flows, LandParams};
+use serde::{Deserialize, Serialize};
+
+/// State vector layout: spools (x, x'), chamber pressures, supply pressure, motor speed and
+/// speed-loop integrator, joint angles and rates, then the energy integrals.
+pub mod idx {
+    pub const X: [usize; 2] = [0, 2];
+    pub const XD: [usize; 2] = [1, 3];
+    pub const PA: [usize; 2] = [4, 6];
+    pub const PB: [usize; 2] = [5, 7];
+    pub const PS: usize = 8;
+    pub const W: usize = 9;
+    pub const INTEG: usize = 10;
+    pub const Q: [usize; 2] = [11, 12];
+    pub const QD: [usize; 2] = [13, 14];
+    pub const E: usize = 15;
+}
+/// Length of the state vector.
+pub const N: usize = idx::E + N_ENERGY;
+
+/// Magnitudes for the error control (atol = rtol * nominal); 0 = quadrature, not controlled.
+const NOMINAL: [f64; N] = [
+    1.0, 100.0, 1.0, 100.0, // spools: position (1), speed (1/s)
+    1e6, 1e6, 1e6, 1e6, // chambers, Pa (10 bar)
+    1e6, // supply
+    100.0, 1.0, // motor speed (rad/s), integrator (N m)
+    1.0, 1.0, 1.0, 1.0, // angles, rates
+    0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+];
+
+/// Smallest internal step; below it a step is accepted whatever its error estimate.
+const H_MIN: f64 = 1e-9;
+
+/// The plant's inputs as set by the master.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Inputs {
+    pub valve_command: [f64; 2],
+    pub speed_command: f64,
+}
+
+impl Inputs {
+    /// Inputs as the hardware accepts them: spool command -1..1, speed 0..max (NaN = 0).
+    fn clamped(&self, p: &Params) -> Inputs {
+        let v = |u: f64| if u.is_nan() { 0.0 } else { u.clamp(-1.0, 1.0) };
+        Inputs {
+            valve_command: [v(self.valve_command[0]), v(self.valve_command[1])],
+            speed_command: p.motor.clamp_command(self.speed_command),
+        }
+    }
+}
+
+/// Everything the outputs show, computed from the state.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Outputs {
+    pub angle: [f64; 2],
+    pub angular_velocity: [f64; 2],
+    pub angular_acceleration: [f64; 2],
+    pub cylinder_position: [f64; 2],
+    pub cylinder_velocity: [f64; 2],
+    pub spool_position: [f64; 2],
+    pub pressure_a: [f64; 2],
+    pub pressure_b: [f64; 2],
+    pub force: [f64; 2],
+    /// Flow each valve draws from the supply (leakage included), m^3/s.
+    pub valve_flow: [f64; 2],
+    pub cavitation: [bool; 2],
+    pub supply_pressure: f64,
+    pub motor_speed: f64,
+    pub motor_torque: f64,
+    pub motor_current: f64,
+    pub pump_flow: f64,
+    pub pump_leakage: f64,
+    pub relief_flow: f64,
+    pub powers: Powers,
+}
+
+/// The electrohydraulic two-axis arm.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Plant {
+    pub params: Params,
+    pub inputs: Inputs,
+    /// The state vector (layout in [`idx`]).
+    pub y: [f64; N],
+    pub solver: Dopri5,
+    pub out: Outputs,
+    /// Tolerance the master asked for in setupExperiment, if any.
+    master_tolerance: Option<f64>,
+    /// Compression energy of the hose at the start, J.
+    supply_energy_start: f64,
+    initialised: bool,
+}
+
+/// The derivative function: every component's equations, coupled. Returns the outputs
+/// at this state (used after each step; the integrator ignores them).
+#[inline]
+pub fn evaluate(p: &Params, arm: &Arm, u: &Inputs, y: &[f64; N], dy: &mut [f64; N]) -> Outputs {
+    use idx::*;
+    let floor = p.pressure_floor;
+    let pr = p.return_pressure;
+    let bulk = p.bulk_modulus;
+    let c = &p.cylinder;
+    let ps = y[PS].max(floor);
+    let q = [y[Q[0]], y[Q[1]]];
+    let qd = [y[QD[0]], y[QD[1]]];
+    let kin = arm.kinematics(q, qd);
+
+    let mut o = Outputs::default();
+    let mut pw = Powers::default();
+    let mut drawn = 0.0;
+    let mut f_rod = [0.0; 2];
+    for i in 0..2 {
+        // valve spool
+        let (dx, dxd) = spool_derivatives(&p.spool, u.valve_command[i], y[X[i]], y[XD[i]]);
+        dy[X[i]] = dx;
+        dy[XD[i]] = dxd;
+        let x = y[X[i]].clamp(-1.0, 1.0);
+        // metering lands and leakage
+        let pa = y[PA[i]].max(floor);
+        let pb = y[PB[i]].max(floor);
+        let fl = valve_flows(&p.lands, x, ps, pa, pb, pr);
+        // cylinder chambers: continuity with volume-dependent capacitance
+        let v = kin.v[i];
+        let (va, vb) = c.chamber_volumes(kin.xp[i]);
+        let ql = c.piston_leak(pa, pb);
+        let (dpa, vap_a) = pressure_rate(bulk, va, fl.into_a() - ql - c.ap * v, y[PA[i]], floor);
+        let (dpb, vap_b) = pressure_rate(bulk, vb, fl.into_b() + ql + c.ar * v, y[PB[i]], floor);
+        dy[PA[i]] = dpa;
+        dy[PB[i]] = dpb;
+        // rod force: hydraulic, friction, end stops
+        let f_h = c.hydraulic_force(pa, pb);
+        f_rod[i] = f_h - c.friction_force(v) + c.end_stop_force(kin.xp[i], v);
+
+        let from_supply = fl.from_supply();
+        drawn += from_supply;
+        pw.hydraulic += ps * c.motion_flow(v);
+        pw.throttling += fl.throttling_power(ps, pa, pb, pr);
+        pw.leakage += fl.leakage_power(ps, pa, pb, pr) + (pa - pb) * ql;
+        pw.actuator += f_h * v;
+        pw.return_line += pr * fl.to_return();
+        pw.cavitation -= floor * (vap_a + vap_b);
+        pw.chamber_storage += (pa * va * dpa + pb * vb * dpb) / bulk;
+
+        o.cylinder_position[i] = kin.xp[i];
+        o.cylinder_velocity[i] = v;
+        o.spool_position[i] = y[X[i]];
+        o.pressure_a[i] = pa;
+        o.pressure_b[i] = pb;
+        o.force[i] = f_h;
+        o.valve_flow[i] = from_supply;
+        o.cavitation[i] = y[PA[i]] <= floor + 1.0 || y[PB[i]] <= floor + 1.0;
+    }
+
+    // supply: pump, pump leakage, relief, hose
+    let s = &p.supply;
+    let w = y[W];
+    let q_pump = s.pump_flow(w);
+    let q_leak = s.pump_leak(ps);
+    let q_relief = s.relief_flow(ps);
+    let (dps, vap_s) = pressure_rate(
+        bulk,
+        s.hose_volume,
+        q_pump - q_leak - q_relief - drawn,
+        y[PS],
+        floor,
+    );
+    dy[PS] = dps;
+
+    // servomotor and its speed loop
+    let load = p.motor.pump_torque(s.displacement, ps, w.max(0.0));
+    let m = p.motor.evaluate(u.speed_command, w, y[INTEG], load);
+    dy[W] = m.dw;
+    dy[INTEG] = m.di;
+
+    // arm
+    let qdd = arm.accelerations(q, qd, &kin, f_rod);
+    dy[Q[0]] = qd[0];
+    dy[Q[1]] = qd[1];
+    dy[QD[0]] = qdd[0];
+    dy[QD[1]] = qdd[1];
+
+    pw.valve = ps * drawn;
+    pw.pump = ps * q_pump;
+    pw.leakage += ps * q_leak;
+    pw.relief = ps * q_relief;
+    pw.cavitation -= floor * vap_s;
+    pw.electrical = m.electrical_power;
+    dy[E..].copy_from_slice(&pw.to_array());
+
+    o.angle = q;
+    o.angular_velocity = qd;
+    o.angular_acceleration = qdd;
+    o.supply_pressure = ps;
+    o.motor_speed = w;
+    o.motor_torque = m.torque;
+    o.motor_current = m.current;
+    o.pump_flow = q_pump;
+    o.pump_leakage = q_leak;
+    o.relief_flow = q_relief;
+    o.powers = pw;
+    o
+}
+
+/// Puts a state back into its physical range; true if anything changed.
+fn project(p: &Params, y: &mut [f64; N]) -> bool {
+    use idx::*;
+    let before = *y;
+    for i in 0..2 {
+        let (mut x, mut v) = (y[X[i]], y[XD[i]]);
+        project_spool(&p.spool, &mut x, &mut v);
+        y[X[i]] = x;
+        y[XD[i]] = v;
+        y[PA[i]] = y[PA[i]].max(p.pressure_floor);
+        y[PB[i]] = y[PB[i]].max(p.pressure_floor);
+    }
+    y[PS] = y[PS].max(p.pressure_floor);
+    y[W] = y[W].clamp(0.0, p.motor.speed_max);
+    let t_max = p.motor.kt * p.motor.current_limit;
+    y[INTEG] = y[INTEG].clamp(-t_max, t_max);
+    *y != before
+}
+
+/// Chamber pressures that hold the rod force `f` at rest with spool `x` and supply `ps`.
+///
+/// Force balance fixes one relation, `PA Ap - PB Ar = f`. For the other we take the split
+/// the valve's own flows settle into: the one at which both chambers' net inflows imply the
+/// same piston speed (`Q_A/Ap = -Q_B/Ar`). With a closed valve that is the split the null
+/// leakage balances, and the quasi-steady creep the plant would reach by itself within
+/// milliseconds; starting there avoids a start-up pressure transient. Without any
+/// leakage the split of a vanishing symmetric leakage is used. Solved by bisection
+/// (the condition is monotone in PA).
+pub fn holding_pressures(p: &Params, f: f64, x: f64, ps: f64) -> (f64, f64) {
+    let c = &p.cylinder;
+    let lands = if p.lands.leakage == 0.0 && c.piston_leakage == 0.0 {
+        LandParams {
+            leakage: 1e-13,
+            ..p.lands
+        }
+    } else {
+        p.lands
+    };
+    let (floor, pr) = (p.pressure_floor, p.return_pressure);
+    let pb_of = |pa: f64| (pa * c.ap - f) / c.ar;
+    let g = |pa: f64| {
+        let pb = pb_of(pa);
+        let fl = valve_flows(&lands, x, ps, pa, pb, pr);
+        let ql = c.piston_leak(pa, pb);
+        (fl.into_a() - ql) / c.ap + (fl.into_b() + ql) / c.ar
+    };
+    let mut lo = floor.max((f + floor * c.ar) / c.ap);
+    let mut hi = lo + 1e8;
+    let pa = if g(lo) <= 0.0 {
+        lo
+    } else if g(hi) >= 0.0 {
+        hi
+    } else {
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if g(mid) > 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        0.5 * (lo + hi)
+    };
+    (pa, pb_of(pa).max(floor))
+}
+
+impl Plant {
+    /// A plant with default parameters, not yet initialised.
+    pub fn with_params(params: Params) -> Self {
+        let mut m = Plant {
+            params,
+            inputs: Inputs::default(),
+            y: [0.0; N],
+            solver: Dopri5::default(),
+            out: Outputs::default(),
+            master_tolerance: None,
+            supply_energy_start: 0.0,
+            initialised: false,
+        };
+        // outputs are meaningful even before initialisation ends
+        if m.initialise().is_err() {
+            m.y = [0.0; N];
+        }
+        m
+    }
+
+    /// The arm as configured.
+    pub fn arm(&self) -> Arm {
+        Arm::hyq(self.params.hand_mass)
+    }
+
+    /// Relative tolerance in use: the parameter, tightened by the master's if it asked.
+    pub fn rtol(&self) -> f64 {
+        match self.master_tolerance {
+            Some(t) if t > 0.0 && t.is_finite() => self.params.tolerance.min(t).max(1e-12),
+            _ => self.params.tolerance,
+        }
+    }
+
+    /// Derives the initial state: at rest at the start angles, spools at their commands,
+    /// motor in steady state at its command, supply at its start value (at most the
+    /// cracking pressure), chambers holding the gravity load, energies zero.
+    pub fn initialise(&mut self) -> Result<(), String> {
+        use idx::*;
+        let p = self.params;
+        p.validate()?;
+        let arm = self.arm();
+        let u = self.inputs.clamped(&p);
+        let q0 = p.angle_start;
+        for (i, name) in ["shoulder", "elbow"].iter().enumerate() {
+            let xp = arm.mounts[i].extension(q0[i]);
+            if !(0.0..=p.cylinder.stroke).contains(&xp) {
+                return Err(format!(
+                    "{name}.angle_start = {:.2} deg puts the rod at {:.1} mm, outside its 0..{:.0} mm stroke",
+                    q0[i].to_degrees(),
+                    xp * 1e3,
+                    p.cylinder.stroke * 1e3
+                ));
+            }
+        }
+        let mut y = [0.0; N];
+        let ps = p
+            .supply_pressure_start
+            .min(p.supply.cracking_pressure)
+            .max(p.pressure_floor);
+        y[PS] = ps;
+        let f_hold = arm.holding_forces(q0);
+        for i in 0..2 {
+            y[X[i]] = u.valve_command[i];
+            y[XD[i]] = 0.0;
+            let (pa, pb) = holding_pressures(&p, f_hold[i], y[X[i]], ps);
+            y[PA[i]] = pa;
+            y[PB[i]] = pb;
+            y[Q[i]] = q0[i];
+            y[QD[i]] = 0.0;
+        }
+        let w = u.speed_command;
+        y[W] = w;
+        y[INTEG] = p
+            .motor
+            .steady_integrator(w, p.motor.pump_torque(p.supply.displacement, ps, w));
+        self.y = y;
+        self.supply_energy_start = compression_energy(p.supply.hose_volume, p.bulk_modulus, ps);
+        self.solver = Dopri5::default();
+        self.update_outputs();
+        Ok(())
+    }
+
+    /// Recomputes the outputs from the state.
+    pub fn update_outputs(&mut self) {
+        let mut dy = [0.0; N];
+        let u = self.inputs.clamped(&self.params);
+        self.out = evaluate(&self.params, &self.arm(), &u, &self.y, &mut dy);
+    }
+
+    /// The state derivative at the current state and inputs.
+    pub fn derivatives(&self) -> [f64; N] {
+        let mut dy = [0.0; N];
+        let u = self.inputs.clamped(&self.params);
+        evaluate(&self.params, &self.arm(), &u, &self.y, &mut dy);
+        dy
+    }
+
+    /// Energy integrals since the start.
+    pub fn energies(&self) -> Energies {
+        Energies::from_array(&self.y[idx::E..])
+    }
+
+    /// Change of the hose's compression energy since the start, J.
+    pub fn supply_storage(&self) -> f64 {
+        compression_energy(
+            self.params.supply.hose_volume,
+            self.params.bulk_modulus,
+            self.y[idx::PS],
+        ) - self.supply_energy_start
+    }
+
+    /// All compression energy stored since the start (hose and chambers), J.
+    pub fn stored_energy(&self) -> f64 {
+        self.supply_storage() + self.energies().chamber_storage
+    }
+
+    /// Pump energy not accounted for by its sinks, J (0 for an exact balance).
+    pub fn energy_residual(&self) -> f64 {
+        self.energies().balance_residual(self.supply_storage())
+    }
+
+    /// Advances the plant by `h` with the inputs held. Does not allocate.
+    pub fn advance(&mut self, h: f64) -> Result<(), String> {
+        if !(h > 0.0 && h.is_finite()) {
+            return Err(format!(
+                "communication step must be positive and finite, got {h}"
+            ));
+        }
+        let p = self.params;
+        let arm = self.arm();
+        let u = self.inputs.clamped(&p);
+        let tol = Tolerance {
+            rtol: self.rtol(),
+            nominal: &NOMINAL,
+            h_max: p.max_step,
+            h_min: H_MIN,
+        };
+        self.solver.integrate(
+            &mut self.y,
+            h,
+            &tol,
+            |y, dy| {
+                evaluate(&p, &arm, &u, y, dy);
+            },
+            |y| project(&p, y),
+        )?;
+        self.update_outputs();
+        Ok(())
+    }
+}
+
+impl Default for Plant {
+    fn default() -> Self {
+        Plant::with_params(Params::default())
+    }
+}
+
+impl fmi_export::CoSimModel for Plant {
+    fn info() -> &'static model_description::ModelInfo {
+        &crate::variables::INFO
+    }
+
+    fn variables() -> &'static [model_description::Variable<Self>] {
+        crate::variables::table()
+    }
+
+    fn new() -> Self {
+        Plant::default()
+    }
+
+    fn setup_experiment(&mut self, _start_time: f64, tolerance: Option<f64>) {
+        self.master_tolerance = tolerance;
+    }
+
+    fn exit_initialization(&mut self, _start_time: f64) -> Result<(), String> {
+        self.initialise()?;
+        self.initialised = true;
+        Ok(())
+    }
+
+    fn calculate_values(&mut self, _time: f64) {
+        if self.initialised {
+            self.update_outputs();
+        } else if self.initialise().is_err() {
+            // parameters not (yet) valid: keep the last outputs; exit_initialization reports it
+        }
+    }
+
+    fn do_step(&mut self, _t: f64, h: f64) -> Result<(), String> {
+        self.advance(h)
+    }
+}

@@ -1,0 +1,183 @@
+//! The servomotor (Baldor BSM63N-375AF) and its drive, turning the pump.
+//!
+//! Drive: a PI speed loop `T* = Kp (w_cmd - w) + I`, `I' = Ki (w_cmd - w)` (wc = 40 Hz,
+//! arm-parameters.md 1.6, **assumed** design), with conditional-integration anti-windup at
+//! the torque limit. The current loop (1 kHz, tau_e = L/R = 0.23 ms) is taken as ideal:
+//! the torque follows `T*` within the limit `|T| <= Kt i_max = 8.28 Nm`, reduced further
+//! where the back-EMF leaves less than `R i_max` of the 320 V bus (DC-equivalent model,
+//! `ke = Kt`; it only binds near 3000 rpm).
+//! Mechanics: `J w' = T - T_pump`, `T_pump = Dp PS / eta_hm + b w` (pump viscous
+//! 0.0002 Nm s/rad from Table 1, eta_hm = 0.9 **assumed**), `J` = motor + pump + coupling.
+//! Speed limits: the pump cannot turn backwards (w >= 0) and is rated to 3000 rpm.
+//! Electrical power of the DC-equivalent machine: `P = R i^2 + Kt i w`, `i = T / Kt`.
+
+use serde::{Deserialize, Serialize};
+
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MotorParams {
+    /// Inertia of motor, pump and coupling, kg m^2.
+    pub inertia: f64,
+    /// Torque constant (= back-EMF constant), N m/A.
+    pub kt: f64,
+    /// Winding resistance, ohm.
+    pub resistance: f64,
+    /// Drive current limit, A.
+    pub current_limit: f64,
+    /// DC bus voltage, V.
+    pub bus_voltage: f64,
+    /// Maximum speed (pump rating), rad/s.
+    pub speed_max: f64,
+    /// Speed loop proportional gain, N m s/rad.
+    pub kp: f64,
+    /// Speed loop integral gain, N m/rad.
+    pub ki: f64,
+    /// Pump viscous friction, N m s/rad.
+    pub pump_viscous: f64,
+    /// Pump hydro-mechanical efficiency.
+    pub eta_hm: f64,
+}
+
+/// What the motor does at one instant.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct MotorState {
+    /// Shaft speed derivative, rad/s^2.
+    pub dw: f64,
+    /// Speed-loop integrator derivative, N m/s.
+    pub di: f64,
+    /// Motor torque, N m.
+    pub torque: f64,
+    /// Motor current, A.
+    pub current: f64,
+    /// Load torque of the pump, N m.
+    pub load_torque: f64,
+    /// Electrical power drawn from the bus, W.
+    pub electrical_power: f64,
+}
+
+impl MotorParams {
+    /// Torque the pump needs at supply pressure `ps` and speed `w`.
+    #[inline]
+    pub fn pump_torque(&self, displacement: f64, ps: f64, w: f64) -> f64 {
+        let hydraulic = displacement * ps;
+        // losses always add to the torque the shaft must give
+        let t = if hydraulic >= 0.0 {
+            hydraulic / self.eta_hm
+        } else {
+            hydraulic * self.eta_hm
+        };
+        t + self.pump_viscous * w
+    }
+
+    /// Torque limit at speed `w`: current limit, and what the bus voltage leaves.
+    #[inline]
+    pub fn torque_limit(&self, w: f64) -> f64 {
+        let by_voltage = self.kt * (self.bus_voltage - self.kt * w.max(0.0)) / self.resistance;
+        (self.kt * self.current_limit).min(by_voltage).max(0.0)
+    }
+
+    /// The speed command as the drive accepts it: 0..speed_max.
+    #[inline]
+    pub fn clamp_command(&self, w_cmd: f64) -> f64 {
+        if w_cmd.is_nan() {
+            0.0
+        } else {
+            w_cmd.clamp(0.0, self.speed_max)
+        }
+    }
+
+    /// Speed loop, torque limit and shaft dynamics for command `w_cmd`, speed `w`,
+    /// integrator state `integ` and pump load torque `load`.
+    #[inline]
+    pub fn evaluate(&self, w_cmd: f64, w: f64, integ: f64, load: f64) -> MotorState {
+        let w_cmd = self.clamp_command(w_cmd);
+        let err = w_cmd - w;
+        let t_unsat = self.kp * err + integ;
+        let t_lim = self.torque_limit(w);
+        let torque = t_unsat.clamp(-t_lim, t_lim);
+        // conditional integration: stop integrating into the limit
+        let saturated = (t_unsat > t_lim && err > 0.0) || (t_unsat < -t_lim && err < 0.0);
+        let di = if saturated { 0.0 } else { self.ki * err };
+        let mut dw = (torque - load) / self.inertia;
+        // one-way pump and speed rating: the shaft stops at the limits
+        if (w <= 0.0 && dw < 0.0) || (w >= self.speed_max && dw > 0.0) {
+            dw = 0.0;
+        }
+        let current = torque / self.kt;
+        MotorState {
+            dw,
+            di,
+            torque,
+            current,
+            load_torque: load,
+            electrical_power: self.resistance * current * current + self.kt * current * w,
+        }
+    }
+
+    /// Steady state at speed `w` against load `load`: the integrator value that holds it.
+    pub fn steady_integrator(&self, w: f64, load: f64) -> f64 {
+        load.clamp(-self.torque_limit(w), self.torque_limit(w))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    pub(crate) fn baldor() -> MotorParams {
+        MotorParams {
+            inertia: 5.64e-5 + 1.5e-5 + 5e-6,
+            kt: 0.82,
+            resistance: 5.92,
+            current_limit: 10.1,
+            bus_voltage: 320.0,
+            speed_max: 3000.0 * PI / 30.0,
+            kp: 0.0192,
+            ki: 0.965,
+            pump_viscous: 2e-4,
+            eta_hm: 0.9,
+        }
+    }
+
+    #[test]
+    fn torque_limit_and_voltage() {
+        let m = baldor();
+        assert!((m.torque_limit(0.0) - 8.282).abs() < 1e-9);
+        // at 3000 rpm the bus still leaves > 10.1 A (arm-parameters.md 1.6: 318 V needed)
+        assert!((m.torque_limit(m.speed_max) - 8.282).abs() < 1e-9);
+        assert!(m.torque_limit(380.0) < 8.0);
+    }
+
+    #[test]
+    fn speed_loop_reaches_command_and_holds_it() {
+        // integrate motor + constant load with a fine explicit Euler step
+        let m = baldor();
+        let dp = 3.14e-6 / (2.0 * PI);
+        let load = m.pump_torque(dp, 38e5, 0.0);
+        let (mut w, mut i) = (0.0, m.steady_integrator(0.0, load));
+        let h = 1e-6;
+        let mut peak_torque: f64 = 0.0;
+        for _ in 0..200_000 {
+            let s = m.evaluate(200.0, w, i, m.pump_torque(dp, 38e5, w));
+            peak_torque = peak_torque.max(s.torque.abs());
+            w += h * s.dw;
+            i += h * s.di;
+        }
+        assert!((w - 200.0).abs() < 0.01, "{w}");
+        assert!(peak_torque <= m.torque_limit(0.0) + 1e-12);
+        // steady electrical power = mechanical + copper loss, > pump hydraulic power
+        let s = m.evaluate(200.0, w, i, m.pump_torque(dp, 38e5, w));
+        assert!(s.electrical_power > dp * 38e5 * w);
+        assert!((s.torque - m.pump_torque(dp, 38e5, w)).abs() < 1e-3);
+    }
+
+    #[test]
+    fn pump_never_turns_backwards() {
+        let m = baldor();
+        let s = m.evaluate(0.0, 0.0, 0.0, 5.0);
+        assert_eq!(s.dw, 0.0);
+        assert_eq!(m.clamp_command(-5.0), 0.0);
+        assert_eq!(m.clamp_command(1e9), m.speed_max);
+        assert_eq!(m.clamp_command(f64::NAN), 0.0);
+    }
+}
