@@ -1,1 +1,26 @@
+//! `harness`: the FMI 2.0 co-simulation master of the VPVC/FPVC arm.
+//!
+//! It loads `arm_controller.fmu` and `arm_plant.fmu` (knowing them only through their model
+//! descriptions), wires outputs to inputs by name, steps both at a fixed communication step
+//! (Gauss-Seidel, controller then plant: see [`cosim`]), records, and computes the paper's
+//! metrics; it writes CSV, PNG plots, `report.md` and `summary.json`.
+//!
+//! Library entry points: [`run_scenario`] for one scenario, [`paper::campaign`] for the
+//! paper's 14 runs, [`report::write_campaign`] for the files.
 
+pub mod cli;
+pub mod cosim;
+pub mod csv;
+pub mod error;
+pub mod fmu;
+pub mod instance;
+mod log;
+pub mod metrics;
+pub mod paper;
+pub mod plot;
+pub mod report;
+pub mod scenario;
+
+pub use cosim::{run_scenario, run_scenario_with, Fmus, RunOptions, RunResult};
+pub use error::{Error, Result};
+pub use scenario::Scenario;

@@ -1,0 +1,166 @@
+//! The `harness` command line: `paper`, `run SCENARIO...`, `list`, `show NAME`.
+
+use crate::cosim::{default_fmu_dir, Fmus};
+use crate::error::{Error, Result};
+use crate::paper::{self, run_many};
+use crate::report;
+use crate::scenario::Scenario;
+use clap::{Args, Parser, Subcommand};
+use std::path::{Path, PathBuf};
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "harness",
+    version,
+    about = "Co-simulation master for the VPVC/FPVC arm FMUs (FMI 2.0)"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Run the paper's 14 scenarios; write CSVs, plots, report.md and summary.json.
+    Paper {
+        #[command(flatten)]
+        common: Common,
+        /// Run only these built-in scenarios (names from `harness list`).
+        #[arg(long, value_name = "NAME")]
+        only: Vec<String>,
+    },
+    /// Run scenarios: TOML/JSON files, or built-in names.
+    Run {
+        #[arg(required = true, value_name = "SCENARIO")]
+        scenarios: Vec<String>,
+        #[command(flatten)]
+        common: Common,
+    },
+    /// List the built-in scenarios.
+    List,
+    /// Print a built-in scenario as TOML (a template for your own).
+    Show { name: String },
+}
+
+#[derive(Args, Debug)]
+pub struct Common {
+    /// Output folder.
+    #[arg(long, default_value = "results")]
+    pub out: PathBuf,
+    /// Folder with arm_controller.fmu and arm_plant.fmu [default: $VPVC_FMU_DIR or <workspace>/target/fmu].
+    #[arg(long)]
+    pub fmu_dir: Option<PathBuf>,
+    /// Runs in parallel [default: one per core].
+    #[arg(long, short, default_value_t = 0)]
+    pub jobs: usize,
+    /// Write every N-th communication step to the CSVs (1: all).
+    #[arg(long, default_value_t = 5)]
+    pub csv_every: usize,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+fn load(common: &Common) -> Result<Fmus> {
+    Fmus::load(&common.fmu_dir.clone().unwrap_or_else(default_fmu_dir))
+}
+
+/// A scenario argument: a file if one exists at that path, else a built-in name.
+pub fn resolve(arg: &str) -> Result<Scenario> {
+    let p = Path::new(arg);
+    if p.exists() {
+        return Scenario::from_file(p);
+    }
+    paper::scenario(arg).ok_or_else(|| Error::Scenario {
+        origin: arg.to_string(),
+        reason: "no such file, and not a built-in scenario (see `harness list`)".into(),
+    })
+}
+
+pub fn main_with(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::List => {
+            for s in paper::scenarios() {
+                println!("{:<14} {:>5.1} s  {}", s.name, s.duration, s.description);
+            }
+            Ok(())
+        }
+        Command::Show { name } => {
+            let s = paper::scenario(&name).ok_or_else(|| Error::Scenario {
+                origin: name.clone(),
+                reason: "not a built-in scenario (see `harness list`)".into(),
+            })?;
+            print!("{}", s.to_toml());
+            Ok(())
+        }
+        Command::Paper { common, only } => {
+            let mut scenarios = paper::scenarios();
+            if !only.is_empty() {
+                for n in &only {
+                    if paper::scenario(n).is_none() {
+                        return Err(Error::Scenario {
+                            origin: n.clone(),
+                            reason: "not a built-in scenario (see `harness list`)".into(),
+                        });
+                    }
+                }
+                scenarios.retain(|s| only.contains(&s.name));
+            }
+            let fmus = load(&common)?;
+            let c = run_many(&scenarios, &fmus, common.jobs, !common.quiet)?;
+            let s = report::write_campaign(&c, &common.out, common.csv_every)?;
+            for t in &s.sine_tests {
+                println!(
+                    "sine test {}: FPVC {:.2} W, max err {:.1}/{:.1} deg; VPVC {:.2} W, max err {:.1}/{:.1} deg; saving {:.1} %",
+                    t.test,
+                    t.fpvc.mean_hydraulic_power_w.unwrap_or(f64::NAN),
+                    t.fpvc.max_error_deg.shoulder,
+                    t.fpvc.max_error_deg.elbow,
+                    t.vpvc.mean_hydraulic_power_w.unwrap_or(f64::NAN),
+                    t.vpvc.max_error_deg.shoulder,
+                    t.vpvc.max_error_deg.elbow,
+                    100.0 * t.saving.unwrap_or(f64::NAN)
+                );
+            }
+            println!(
+                "{} runs, {:.0} s simulated in {:.2} s ({} threads): real-time factor {:.1}; master {:.2} us/step",
+                c.runs.len(),
+                s.simulated_time_s,
+                s.wall_time_s,
+                s.jobs,
+                s.real_time_factor,
+                s.master_cost_per_step_s * 1e6
+            );
+            println!("wrote {}", common.out.join("report.md").display());
+            Ok(())
+        }
+        Command::Run { scenarios, common } => {
+            let scenarios = scenarios
+                .iter()
+                .map(|a| resolve(a))
+                .collect::<Result<Vec<_>>>()?;
+            let fmus = load(&common)?;
+            let c = run_many(&scenarios, &fmus, common.jobs, !common.quiet)?;
+            std::fs::create_dir_all(&common.out)
+                .map_err(|e| Error::io(common.out.display().to_string(), e))?;
+            for r in &c.runs {
+                report::write_run(r, &common.out, common.csv_every)?;
+                let p = common.out.join(format!("{}.json", r.scenario.name));
+                let json = serde_json::to_string_pretty(&r.metrics).expect("metrics serialise");
+                std::fs::write(&p, json + "\n")
+                    .map_err(|e| Error::io(p.display().to_string(), e))?;
+                let m = &r.metrics;
+                println!(
+                    "{}: max error {:.2}/{:.2} deg, mean hydraulic power {:.2} W (valves {:.2} W), wrote {}.csv/.png/.json",
+                    r.scenario.name,
+                    m.max_error_deg.shoulder,
+                    m.max_error_deg.elbow,
+                    m.mean_hydraulic_power_w.unwrap_or(f64::NAN),
+                    m.mean_valve_power_w.unwrap_or(f64::NAN),
+                    common.out.join(&r.scenario.name).display()
+                );
+            }
+            Ok(())
+        }
+    }
+}

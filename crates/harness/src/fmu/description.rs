@@ -1,0 +1,321 @@
+//! `modelDescription.xml` (FMI 2.0), read with quick-xml + serde: what the harness knows of an FMU.
+
+use crate::error::{Error, Result};
+use serde::Deserialize;
+use std::collections::HashMap;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum VarType {
+    Real,
+    Integer,
+    Boolean,
+    String,
+    /// An Integer with a declared enumeration type; set and got as Integer.
+    Enumeration,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    CalculatedParameter,
+    Input,
+    Output,
+    Local,
+    Independent,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Variability {
+    Constant,
+    Fixed,
+    Tunable,
+    Discrete,
+    Continuous,
+}
+
+#[derive(Debug, Clone)]
+pub struct ScalarVariable {
+    pub name: String,
+    pub value_reference: u32,
+    pub description: String,
+    pub causality: Causality,
+    pub variability: Variability,
+    pub var_type: VarType,
+    /// The unit's name as declared (e.g. "rad", "Pa"); None for dimensionless-undeclared.
+    pub unit: Option<String>,
+    /// Start value as a number (Real, Integer, Enumeration, Boolean as 0/1), if declared.
+    pub start: Option<f64>,
+}
+
+#[derive(Debug, Clone)]
+pub struct ModelDescription {
+    pub fmi_version: String,
+    pub model_name: String,
+    pub guid: String,
+    /// From `<CoSimulation modelIdentifier=...>`: names the binary.
+    pub model_identifier: String,
+    pub can_handle_variable_step: bool,
+    pub default_step: Option<f64>,
+    pub variables: Vec<ScalarVariable>,
+    by_name: HashMap<String, usize>,
+}
+
+impl ModelDescription {
+    pub fn parse(xml: &str) -> Result<Self, String> {
+        let root: XmlRoot = quick_xml::de::from_str(xml).map_err(|e| e.to_string())?;
+        if !root.fmi_version.starts_with("2.") {
+            return Err(format!(
+                "fmiVersion {} is not FMI 2.0 (this master imports FMI 2.0 only)",
+                root.fmi_version
+            ));
+        }
+        let cs = root
+            .co_simulation
+            .ok_or("no <CoSimulation> element: not a Co-Simulation FMU")?;
+        let mut variables = Vec::new();
+        for v in root.model_variables.vars {
+            variables.push(v.into_variable()?);
+        }
+        let by_name = variables
+            .iter()
+            .enumerate()
+            .map(|(i, v)| (v.name.clone(), i))
+            .collect();
+        Ok(ModelDescription {
+            fmi_version: root.fmi_version,
+            model_name: root.model_name,
+            guid: root.guid,
+            model_identifier: cs.model_identifier,
+            can_handle_variable_step: cs.can_handle_variable_step.unwrap_or(false),
+            default_step: root.default_experiment.and_then(|d| d.step_size),
+            variables,
+            by_name,
+        })
+    }
+
+    /// The variable called `name`, or an error naming this FMU and the closest names it has.
+    pub fn variable(&self, name: &str) -> Result<&ScalarVariable> {
+        match self.by_name.get(name) {
+            Some(&i) => Ok(&self.variables[i]),
+            None => Err(Error::UnknownVariable {
+                fmu: self.model_identifier.clone(),
+                name: name.to_string(),
+                suggestion: self.suggest(name),
+            }),
+        }
+    }
+
+    pub fn get(&self, name: &str) -> Option<&ScalarVariable> {
+        self.by_name.get(name).map(|&i| &self.variables[i])
+    }
+
+    pub fn with_causality(&self, c: Causality) -> impl Iterator<Item = &ScalarVariable> {
+        self.variables.iter().filter(move |v| v.causality == c)
+    }
+
+    /// Names sharing the last segment of `name` (e.g. `angle` of `sholder.angle`), or else
+    /// its first segment: enough to catch a typo in a structured name.
+    fn suggest(&self, name: &str) -> String {
+        let last = name.rsplit('.').next().unwrap_or(name);
+        let first = name.split('.').next().unwrap_or(name);
+        let mut near: Vec<&str> = self
+            .variables
+            .iter()
+            .map(|v| v.name.as_str())
+            .filter(|n| n.rsplit('.').next() == Some(last))
+            .collect();
+        if near.is_empty() {
+            near = self
+                .variables
+                .iter()
+                .map(|v| v.name.as_str())
+                .filter(|n| n.split('.').next() == Some(first))
+                .collect();
+        }
+        near.truncate(8);
+        if near.is_empty() {
+            String::new()
+        } else {
+            format!(" (did you mean one of: {}?)", near.join(", "))
+        }
+    }
+}
+
+#[derive(Deserialize)]
+struct XmlRoot {
+    #[serde(rename = "@fmiVersion")]
+    fmi_version: String,
+    #[serde(rename = "@modelName")]
+    model_name: String,
+    #[serde(rename = "@guid")]
+    guid: String,
+    #[serde(rename = "CoSimulation")]
+    co_simulation: Option<XmlCoSimulation>,
+    #[serde(rename = "DefaultExperiment")]
+    default_experiment: Option<XmlDefaultExperiment>,
+    #[serde(rename = "ModelVariables")]
+    model_variables: XmlModelVariables,
+}
+
+#[derive(Deserialize)]
+struct XmlCoSimulation {
+    #[serde(rename = "@modelIdentifier")]
+    model_identifier: String,
+    #[serde(rename = "@canHandleVariableCommunicationStepSize")]
+    can_handle_variable_step: Option<bool>,
+}
+
+#[derive(Deserialize)]
+struct XmlDefaultExperiment {
+    #[serde(rename = "@stepSize")]
+    step_size: Option<f64>,
+}
+
+#[derive(Deserialize)]
+struct XmlModelVariables {
+    #[serde(rename = "ScalarVariable", default)]
+    vars: Vec<XmlScalarVariable>,
+}
+
+#[derive(Deserialize)]
+struct XmlScalarVariable {
+    #[serde(rename = "@name")]
+    name: String,
+    #[serde(rename = "@valueReference")]
+    value_reference: u32,
+    #[serde(rename = "@description", default)]
+    description: String,
+    #[serde(rename = "@causality")]
+    causality: Option<String>,
+    #[serde(rename = "@variability")]
+    variability: Option<String>,
+    #[serde(rename = "Real")]
+    real: Option<XmlTyped>,
+    #[serde(rename = "Integer")]
+    integer: Option<XmlTyped>,
+    #[serde(rename = "Enumeration")]
+    enumeration: Option<XmlTyped>,
+    #[serde(rename = "Boolean")]
+    boolean: Option<XmlTyped>,
+    #[serde(rename = "String")]
+    string: Option<XmlTyped>,
+}
+
+#[derive(Deserialize)]
+struct XmlTyped {
+    #[serde(rename = "@unit")]
+    unit: Option<String>,
+    #[serde(rename = "@start")]
+    start: Option<String>,
+}
+
+impl XmlScalarVariable {
+    fn into_variable(self) -> Result<ScalarVariable, String> {
+        let causality = match self.causality.as_deref().unwrap_or("local") {
+            "parameter" => Causality::Parameter,
+            "calculatedParameter" => Causality::CalculatedParameter,
+            "input" => Causality::Input,
+            "output" => Causality::Output,
+            "local" => Causality::Local,
+            "independent" => Causality::Independent,
+            c => return Err(format!("variable {}: unknown causality {c}", self.name)),
+        };
+        let variability = match self.variability.as_deref().unwrap_or("continuous") {
+            "constant" => Variability::Constant,
+            "fixed" => Variability::Fixed,
+            "tunable" => Variability::Tunable,
+            "discrete" => Variability::Discrete,
+            "continuous" => Variability::Continuous,
+            v => return Err(format!("variable {}: unknown variability {v}", self.name)),
+        };
+        let (var_type, typed) = if let Some(t) = self.real {
+            (VarType::Real, t)
+        } else if let Some(t) = self.integer {
+            (VarType::Integer, t)
+        } else if let Some(t) = self.enumeration {
+            (VarType::Enumeration, t)
+        } else if let Some(t) = self.boolean {
+            (VarType::Boolean, t)
+        } else if let Some(t) = self.string {
+            (VarType::String, t)
+        } else {
+            return Err(format!("variable {} has no type element", self.name));
+        };
+        let start = match (var_type, typed.start.as_deref()) {
+            (_, None) | (VarType::String, _) => None,
+            (VarType::Boolean, Some(s)) => Some(if s == "true" || s == "1" { 1.0 } else { 0.0 }),
+            (_, Some(s)) => Some(
+                s.trim()
+                    .parse::<f64>()
+                    .map_err(|e| format!("variable {}: start {s:?}: {e}", self.name))?,
+            ),
+        };
+        Ok(ScalarVariable {
+            name: self.name,
+            value_reference: self.value_reference,
+            description: self.description,
+            causality,
+            variability,
+            var_type,
+            unit: typed.unit,
+            start,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const XML: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="m" guid="{abc}" variableNamingConvention="structured">
+  <CoSimulation modelIdentifier="m_id" canHandleVariableCommunicationStepSize="true"/>
+  <UnitDefinitions><Unit name="rad"><BaseUnit rad="1"/><DisplayUnit name="deg" factor="57.29"/></Unit></UnitDefinitions>
+  <DefaultExperiment startTime="0.0" stopTime="1.0" stepSize="0.001"/>
+  <ModelVariables>
+    <ScalarVariable name="shoulder.angle" valueReference="3" description="a" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="mode" valueReference="7" causality="parameter" variability="fixed">
+      <Enumeration declaredType="Mode" start="2"/>
+    </ScalarVariable>
+    <ScalarVariable name="on" valueReference="8" causality="parameter" variability="tunable">
+      <Boolean start="true"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure><Outputs><Unknown index="1" dependencies=""/></Outputs></ModelStructure>
+</fmiModelDescription>"#;
+
+    #[test]
+    fn parses_variables_types_and_identifier() {
+        let md = ModelDescription::parse(XML).unwrap();
+        assert_eq!(md.model_identifier, "m_id");
+        assert_eq!(md.guid, "{abc}");
+        assert_eq!(md.default_step, Some(0.001));
+        assert!(md.can_handle_variable_step);
+        let a = md.variable("shoulder.angle").unwrap();
+        assert_eq!((a.value_reference, a.causality), (3, Causality::Output));
+        assert_eq!(a.unit.as_deref(), Some("rad"));
+        let m = md.variable("mode").unwrap();
+        assert_eq!(m.var_type, VarType::Enumeration);
+        assert_eq!(m.variability, Variability::Fixed);
+        assert_eq!(m.start, Some(2.0));
+        assert_eq!(md.variable("on").unwrap().start, Some(1.0));
+    }
+
+    #[test]
+    fn unknown_name_is_refused_with_a_suggestion() {
+        let md = ModelDescription::parse(XML).unwrap();
+        let e = md.variable("sholder.angle").unwrap_err().to_string();
+        assert!(e.contains("unknown variable `sholder.angle`"), "{e}");
+        assert!(e.contains("shoulder.angle"), "{e}");
+    }
+
+    #[test]
+    fn fmi3_is_refused() {
+        let xml = XML.replace("fmiVersion=\"2.0\"", "fmiVersion=\"3.0\"");
+        assert!(ModelDescription::parse(&xml)
+            .unwrap_err()
+            .contains("FMI 2.0"));
+    }
+}

@@ -1,0 +1,336 @@
+//! A safe wrapper around one FMI 2.0 Co-Simulation instance: instantiate, set up, initialise,
+//! set/get by value reference or by name, do_step; terminate and free on Drop. Every failing
+//! call becomes an `Error::Fmu` that quotes what the instance logged.
+
+use crate::error::{Error, Result};
+use crate::fmu::{Causality, Fmu, VarType};
+use crate::log::{self, LogSink};
+use fmi_sys::fmi2::*;
+use std::ffi::CString;
+use std::sync::Arc;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum State {
+    Instantiated,
+    Initialization,
+    Stepping,
+    /// After fmi2Error: only fmi2FreeInstance is allowed (and fmi2Reset, unused here).
+    Failed,
+    /// After fmi2Fatal: nothing may be called, not even fmi2FreeInstance.
+    Fatal,
+}
+
+pub struct Instance {
+    fmu: Arc<Fmu>,
+    component: fmi2Component,
+    name: String,
+    state: State,
+    /// Last communication point reached, for error messages.
+    time: f64,
+    // The FMU may keep pointers to both for its whole life (FMI 2.0, 2.1.5): boxed, dropped
+    // after fmi2FreeInstance.
+    _callbacks: Box<fmi2CallbackFunctions>,
+    sink: Box<LogSink>,
+}
+
+// SAFETY: an FMI 2.0 instance may be used from any thread as long as calls are not concurrent;
+// `&mut self` on every call guarantees that.
+unsafe impl Send for Instance {}
+
+impl Instance {
+    /// fmi2Instantiate a Co-Simulation instance with logging on.
+    pub fn new(fmu: &Arc<Fmu>, name: &str) -> Result<Instance> {
+        let sink = Box::new(LogSink::default());
+        let logger: unsafe extern "C" fn(
+            fmi2ComponentEnvironment,
+            fmi2String,
+            fmi2Status,
+            fmi2String,
+            fmi2String,
+            ...
+        ) = log::harness_logger;
+        let callbacks = Box::new(fmi2CallbackFunctions {
+            logger: Some(logger),
+            allocateMemory: Some(log::calloc),
+            freeMemory: Some(log::free),
+            stepFinished: None,
+            componentEnvironment: &*sink as *const LogSink as *mut std::ffi::c_void,
+        });
+        let c_name =
+            CString::new(name).map_err(|_| Error::Connection("instance name has NUL".into()))?;
+        let guid = CString::new(fmu.description.guid.as_str())
+            .map_err(|_| Error::Connection("GUID has NUL".into()))?;
+        // SAFETY: every pointer is valid for the call; callbacks and sink outlive the instance.
+        let component = unsafe {
+            (fmu.api.instantiate)(
+                c_name.as_ptr(),
+                fmi2Type_fmi2CoSimulation,
+                guid.as_ptr(),
+                fmu.resource_uri.as_ptr(),
+                &*callbacks,
+                fmi2False as fmi2Boolean,
+                fmi2True as fmi2Boolean,
+            )
+        };
+        if component.is_null() {
+            return Err(Error::Fmu {
+                instance: name.to_string(),
+                function: "fmi2Instantiate",
+                status: "NULL",
+                time: None,
+                log: sink.take().iter().map(|m| m.to_string()).collect(),
+            });
+        }
+        Ok(Instance {
+            fmu: fmu.clone(),
+            component,
+            name: name.to_string(),
+            state: State::Instantiated,
+            time: 0.0,
+            _callbacks: callbacks,
+            sink,
+        })
+    }
+
+    pub fn fmu(&self) -> &Arc<Fmu> {
+        &self.fmu
+    }
+
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Messages the FMU logged since the last call, e.g. warnings of a successful run.
+    pub fn take_log(&self) -> Vec<String> {
+        self.sink.take().iter().map(|m| m.to_string()).collect()
+    }
+
+    fn check(
+        &mut self,
+        function: &'static str,
+        status: fmi2Status,
+        time: Option<f64>,
+    ) -> Result<()> {
+        match status {
+            s if s == fmi2Status_fmi2OK || s == fmi2Status_fmi2Warning => Ok(()),
+            s => {
+                self.state = if s == fmi2Status_fmi2Fatal {
+                    State::Fatal
+                } else if s == fmi2Status_fmi2Discard {
+                    self.state
+                } else {
+                    State::Failed
+                };
+                Err(Error::Fmu {
+                    instance: self.name.clone(),
+                    function,
+                    status: log::status_name(s),
+                    time,
+                    log: self.take_log(),
+                })
+            }
+        }
+    }
+
+    fn usable(&self, function: &'static str) -> Result<()> {
+        match self.state {
+            State::Failed | State::Fatal => Err(Error::Fmu {
+                instance: self.name.clone(),
+                function,
+                status: "not called: the instance failed earlier",
+                time: Some(self.time),
+                log: vec![],
+            }),
+            _ => Ok(()),
+        }
+    }
+
+    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<()> {
+        self.usable("fmi2SetupExperiment")?;
+        self.time = start;
+        // SAFETY: live component.
+        let s = unsafe {
+            (self.fmu.api.setup_experiment)(
+                self.component,
+                fmi2False as fmi2Boolean,
+                0.0,
+                start,
+                stop.is_some() as fmi2Boolean,
+                stop.unwrap_or(0.0),
+            )
+        };
+        self.check("fmi2SetupExperiment", s, None)
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> Result<()> {
+        self.usable("fmi2EnterInitializationMode")?;
+        // SAFETY: live component.
+        let s = unsafe { (self.fmu.api.enter_initialization_mode)(self.component) };
+        self.check("fmi2EnterInitializationMode", s, None)?;
+        self.state = State::Initialization;
+        Ok(())
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> Result<()> {
+        self.usable("fmi2ExitInitializationMode")?;
+        // SAFETY: live component.
+        let s = unsafe { (self.fmu.api.exit_initialization_mode)(self.component) };
+        self.check("fmi2ExitInitializationMode", s, None)?;
+        self.state = State::Stepping;
+        Ok(())
+    }
+
+    /// fmi2DoStep from `t` over `h`. The hot path: no allocation unless it fails.
+    #[inline]
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<()> {
+        // SAFETY: live component.
+        let s = unsafe { (self.fmu.api.do_step)(self.component, t, h, fmi2True as fmi2Boolean) };
+        if s == fmi2Status_fmi2OK {
+            self.time = t + h;
+            return Ok(());
+        }
+        self.time = t;
+        self.check("fmi2DoStep", s, Some(t))?;
+        self.time = t + h;
+        Ok(())
+    }
+
+    #[inline]
+    pub fn get_reals(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<()> {
+        debug_assert_eq!(vrs.len(), out.len());
+        // SAFETY: both slices have vrs.len() elements.
+        let s = unsafe {
+            (self.fmu.api.get_real)(self.component, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
+        };
+        if s == fmi2Status_fmi2OK {
+            return Ok(());
+        }
+        let t = self.time;
+        self.check("fmi2GetReal", s, Some(t))
+    }
+
+    #[inline]
+    pub fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> Result<()> {
+        debug_assert_eq!(vrs.len(), values.len());
+        // SAFETY: both slices have vrs.len() elements.
+        let s = unsafe {
+            (self.fmu.api.set_real)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr())
+        };
+        if s == fmi2Status_fmi2OK {
+            return Ok(());
+        }
+        let t = self.time;
+        self.check("fmi2SetReal", s, Some(t))
+    }
+
+    pub fn get_integers(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<()> {
+        // SAFETY: both slices have vrs.len() elements.
+        let s = unsafe {
+            (self.fmu.api.get_integer)(self.component, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
+        };
+        let t = self.time;
+        self.check("fmi2GetInteger", s, Some(t))
+    }
+
+    pub fn set_integers(&mut self, vrs: &[u32], values: &[i32]) -> Result<()> {
+        // SAFETY: both slices have vrs.len() elements.
+        let s = unsafe {
+            (self.fmu.api.set_integer)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr())
+        };
+        let t = self.time;
+        self.check("fmi2SetInteger", s, Some(t))
+    }
+
+    pub fn get_booleans(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<()> {
+        // SAFETY: both slices have vrs.len() elements.
+        let s = unsafe {
+            (self.fmu.api.get_boolean)(self.component, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
+        };
+        let t = self.time;
+        self.check("fmi2GetBoolean", s, Some(t))
+    }
+
+    pub fn set_booleans(&mut self, vrs: &[u32], values: &[i32]) -> Result<()> {
+        // SAFETY: both slices have vrs.len() elements.
+        let s = unsafe {
+            (self.fmu.api.set_boolean)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr())
+        };
+        let t = self.time;
+        self.check("fmi2SetBoolean", s, Some(t))
+    }
+
+    /// Sets a Real, Integer, Enumeration or Boolean variable by name from a number. Integers
+    /// must be whole numbers. Which causality/state combinations are allowed is the FMU's
+    /// business (it refuses with fmi2Error and a log message); the master refuses only what
+    /// no FMU could accept: outputs and calculated parameters.
+    pub fn set_by_name(&mut self, name: &str, value: f64) -> Result<()> {
+        let v = self.fmu.description.variable(name)?.clone();
+        let refuse = |problem: String| Error::BadVariableUse {
+            fmu: self.fmu.name().to_string(),
+            name: name.to_string(),
+            problem,
+        };
+        if matches!(
+            v.causality,
+            Causality::Output | Causality::CalculatedParameter | Causality::Independent
+        ) {
+            return Err(refuse(format!("is {:?}: it cannot be set", v.causality)));
+        }
+        let vr = [v.value_reference];
+        match v.var_type {
+            VarType::Real => self.set_reals(&vr, &[value]),
+            VarType::Integer | VarType::Enumeration => {
+                if value.fract() != 0.0 || value.abs() > i32::MAX as f64 {
+                    return Err(refuse(format!("is an Integer; {value} is not one")));
+                }
+                self.set_integers(&vr, &[value as i32])
+            }
+            VarType::Boolean => self.set_booleans(&vr, &[(value != 0.0) as i32]),
+            VarType::String => Err(refuse("is a String; the harness sets numbers only".into())),
+        }
+    }
+
+    /// Reads a Real, Integer, Enumeration or Boolean variable by name as a number.
+    pub fn get_by_name(&mut self, name: &str) -> Result<f64> {
+        let v = self.fmu.description.variable(name)?.clone();
+        let vr = [v.value_reference];
+        match v.var_type {
+            VarType::Real => {
+                let mut x = [0.0];
+                self.get_reals(&vr, &mut x)?;
+                Ok(x[0])
+            }
+            VarType::Integer | VarType::Enumeration => {
+                let mut x = [0];
+                self.get_integers(&vr, &mut x)?;
+                Ok(x[0] as f64)
+            }
+            VarType::Boolean => {
+                let mut x = [0];
+                self.get_booleans(&vr, &mut x)?;
+                Ok(x[0] as f64)
+            }
+            VarType::String => Err(Error::BadVariableUse {
+                fmu: self.fmu.name().to_string(),
+                name: name.to_string(),
+                problem: "is a String; the harness reads numbers only".into(),
+            }),
+        }
+    }
+}
+
+impl Drop for Instance {
+    fn drop(&mut self) {
+        // SAFETY: live component; after fmi2Fatal FMI 2.0 allows no call at all.
+        unsafe {
+            match self.state {
+                State::Fatal => {}
+                State::Failed | State::Instantiated => (self.fmu.api.free_instance)(self.component),
+                State::Initialization | State::Stepping => {
+                    (self.fmu.api.terminate)(self.component);
+                    (self.fmu.api.free_instance)(self.component);
+                }
+            }
+        }
+    }
+}
