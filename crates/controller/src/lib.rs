@@ -1,1 +1,21 @@
+//! The VPVC/FPVC controller of the two-axis hydraulic arm, as a co-simulation model.
+//!
+//! Ding, Plummer, Pedersen et al., "Load-prediction-based variable supply pressure ...
+//! VPVC" (shared/paper). VPVC: the supply pressure and every valve opening are predicted
+//! from the demanded motion (eqs 6-19, with the load of eqs 24-26), then corrected by PI
+//! valve feedback and P motor feedback (eqs 21-22). FPVC: PI valve feedback at a fixed supply
+//! (eq 23). One module per concept; [`Controller`] in [`model`] ties them together and
+//! implements [`fmi_export::CoSimModel`].
 
+pub mod demand_filter;
+pub mod feedback;
+pub mod feedforward;
+pub mod fpvc;
+pub mod kinematics;
+pub mod load_prediction;
+pub mod model;
+pub mod params;
+pub mod variables;
+
+pub use model::{Controller, Outputs};
+pub use params::{Mode, Params};

@@ -1,0 +1,373 @@
+//! The controller: its state, its sampling, and the [`CoSimModel`] implementation.
+//!
+//! Sampling: sample instants `t_k = t0 + k Ts` (integer counter k, no float accumulation).
+//! At an instant the outputs are `f(discrete states, current inputs)` and are held until the
+//! next one. [`CoSimModel::calculate_values`] recomputes the outputs of a pending instant
+//! from the inputs just set, without advancing any state; `do_step(t, h)` processes every
+//! instant in `[t, t + h)`: outputs, then states advanced by Ts (filter, integrators, the
+//! supply pressure memory of the dPS/dt estimate). If `t + h` is itself an instant, its
+//! outputs are computed (pending); else the last outputs are held.
+
+use crate::demand_filter::{DemandFilter, Discretisation};
+use crate::feedback::{motor_speed_command, ValveCommand, ValvePi};
+use crate::feedforward::{self, AxisDemand};
+use crate::fpvc;
+use crate::kinematics::JointKinematics;
+use crate::load_prediction::cylinder_forces;
+use crate::params::{Mode, Params, PiGains};
+use fmi_export::CoSimModel;
+use model_description::{DefaultExperiment, EnumerationType, Kind, ModelInfo, Variable};
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+use std::sync::OnceLock;
+
+/// Relative tolerance (in sample periods) for deciding that a time is a sample instant.
+const INSTANT_TOLERANCE: f64 = 1e-9;
+
+/// The four inputs: demanded and measured joint angles, rad.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Inputs {
+    pub angle_demand: [f64; 2],
+    pub angle: [f64; 2],
+}
+
+/// Every output, per joint [shoulder, elbow] where it has two.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Outputs {
+    pub valve_command: [f64; 2],
+    pub valve_feedforward: [f64; 2],
+    /// rad/s
+    pub motor_speed_command: f64,
+    /// rad/s (eq 19 in VPVC; the constant speed in FPVC)
+    pub motor_speed_feedforward: f64,
+    /// Pa
+    pub supply_pressure_prediction: f64,
+    /// dPS/dt estimate of eq 19, Pa/s (0 in FPVC)
+    pub supply_pressure_rate: f64,
+    /// Leakage estimate of eq 19, m^3/s (0 in FPVC)
+    pub leakage_flow: f64,
+    /// 1 shoulder, 2 elbow, 0 none
+    pub master_actuator: i32,
+    /// N
+    pub force_prediction: [f64; 2],
+    /// m/s
+    pub velocity_demand: [f64; 2],
+    /// rad, rad/s, rad/s^2
+    pub angle_demand_filtered: [f64; 2],
+    pub angle_demand_filtered_velocity: [f64; 2],
+    pub angle_demand_filtered_acceleration: [f64; 2],
+    /// yd - y, cylinder position error against the raw demand, m
+    pub position_error: [f64; 2],
+}
+
+/// The VPVC/FPVC controller model. The whole value is its FMU state.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Controller {
+    pub params: Params,
+    pub inputs: Inputs,
+    pub outputs: Outputs,
+    filters: [DemandFilter; 2],
+    pi: [ValvePi; 2],
+    /// PS at the previous sample (the dPS/dt estimate is the backward difference).
+    previous_supply_pressure: f64,
+    start_time: f64,
+    /// Index k of the next sample instant to process.
+    next_sample: u64,
+}
+
+/// One evaluation at a sample instant: the outputs and what advancing the states needs.
+struct Evaluation {
+    outputs: Outputs,
+    demand: [f64; 2],
+    errors: [f64; 2],
+    valves: [ValveCommand; 2],
+    gains: [PiGains; 2],
+}
+
+fn kinematics() -> &'static [JointKinematics; 2] {
+    static K: OnceLock<[JointKinematics; 2]> = OnceLock::new();
+    K.get_or_init(JointKinematics::both)
+}
+
+static MODE_ITEMS: &[(&str, i32, &str)] = &[
+    (
+        "FPVC",
+        1,
+        "fixed supply pressure, PI valve control, constant motor speed (eq 23)",
+    ),
+    (
+        "VPVC",
+        2,
+        "variable supply pressure from the load prediction, feed-forward plus feedback (eqs 6-22)",
+    ),
+];
+
+static INFO: ModelInfo = ModelInfo {
+    model_name: "VPVC/FPVC controller for a two-axis hydraulic arm",
+    model_identifier: "arm_controller",
+    description: "Sampled VPVC (load-prediction-based variable supply pressure) and FPVC \
+                  (fixed supply pressure) position controller of a two-axis electrohydraulic arm",
+    author: "vpvc-fmus",
+    version: env!("CARGO_PKG_VERSION"),
+    license: "MIT OR Apache-2.0",
+    default_experiment: DefaultExperiment {
+        start_time: 0.0,
+        stop_time: 10.0,
+        tolerance: None,
+        step_size: 1e-3,
+    },
+    enumerations: &[EnumerationType {
+        name: "Mode",
+        description: "Control method",
+        items: MODE_ITEMS,
+    }],
+    can_handle_variable_communication_step_size: true,
+    documentation_html: include_str!("documentation.html"),
+};
+
+impl Controller {
+    /// A controller with the given parameters and inputs, initialised at `start_time`.
+    pub fn with(params: Params, inputs: Inputs, start_time: f64) -> Self {
+        let mut c = Controller {
+            params,
+            inputs,
+            outputs: Outputs::default(),
+            filters: [DemandFilter::default(); 2],
+            pi: [ValvePi::default(); 2],
+            previous_supply_pressure: 0.0,
+            start_time,
+            next_sample: 0,
+        };
+        c.initialise(start_time);
+        c
+    }
+
+    /// Filters at rest at the present demand, integrators empty, dPS/dt zero at the first
+    /// sample, outputs of the first sample instant pending.
+    fn initialise(&mut self, start_time: f64) {
+        let k = kinematics();
+        self.start_time = start_time;
+        self.next_sample = 0;
+        for i in 0..2 {
+            self.filters[i] = DemandFilter::at_rest(k[i].clamp_angle(self.inputs.angle_demand[i]));
+        }
+        self.pi = [ValvePi::default(); 2];
+        self.previous_supply_pressure = 0.0;
+        self.previous_supply_pressure = self.evaluate().outputs.supply_pressure_prediction;
+        self.outputs = self.evaluate().outputs;
+    }
+
+    /// Time of sample instant k.
+    pub fn sample_time(&self, k: u64) -> f64 {
+        self.start_time + k as f64 * self.params.sample_period
+    }
+
+    /// Time of the next (pending) sample instant.
+    pub fn next_sample_time(&self) -> f64 {
+        self.sample_time(self.next_sample)
+    }
+
+    fn tolerance(&self) -> f64 {
+        INSTANT_TOLERANCE * self.params.sample_period
+    }
+
+    /// The control law at the current states and inputs.
+    fn evaluate(&self) -> Evaluation {
+        let k = kinematics();
+        let p = &self.params;
+        let demand = [
+            k[0].clamp_angle(self.inputs.angle_demand[0]),
+            k[1].clamp_angle(self.inputs.angle_demand[1]),
+        ];
+        let measured = [
+            k[0].clamp_angle(self.inputs.angle[0]),
+            k[1].clamp_angle(self.inputs.angle[1]),
+        ];
+        let q = [self.filters[0].angle(), self.filters[1].angle()];
+        let qd = [self.filters[0].velocity(), self.filters[1].velocity()];
+        let qdd = [
+            self.filters[0].acceleration(),
+            self.filters[1].acceleration(),
+        ];
+        let dxp_dq = [k[0].dxp_dq(q[0]), k[1].dxp_dq(q[1])];
+        let v = [dxp_dq[0] * qd[0], dxp_dq[1] * qd[1]];
+        // The feedback error is taken against the raw demand (what tracking is judged
+        // against); the feed-forward comes from the filtered one.
+        let errors = [
+            k[0].position(demand[0]) - k[0].position(measured[0]),
+            k[1].position(demand[1]) - k[1].position(measured[1]),
+        ];
+        let h = &p.hydraulics;
+        let force = cylinder_forces(&p.arm, h.cylinder_damping, q, qd, qdd, dxp_dq, v);
+        let gains = p.gains();
+
+        let mut out = Outputs {
+            force_prediction: force,
+            velocity_demand: v,
+            angle_demand_filtered: q,
+            angle_demand_filtered_velocity: qd,
+            angle_demand_filtered_acceleration: qdd,
+            position_error: errors,
+            ..Outputs::default()
+        };
+        let valves = match p.mode {
+            Mode::Fpvc => {
+                let c = fpvc::command(p, &self.pi, errors);
+                out.motor_speed_command = c.motor_speed;
+                out.motor_speed_feedforward = c.motor_speed;
+                out.supply_pressure_prediction = c.supply_pressure;
+                out.master_actuator = 0;
+                c.valves
+            }
+            Mode::Vpvc => {
+                let act = h.actuator();
+                let demands = [
+                    AxisDemand {
+                        v: v[0],
+                        force: force[0],
+                    },
+                    AxisDemand {
+                        v: v[1],
+                        force: force[1],
+                    },
+                ];
+                let pred = feedforward::predict(
+                    &[act, act],
+                    &h.pressures(),
+                    &demands,
+                    p.supply_pressure_floor,
+                    p.rest_speed,
+                );
+                let ps = pred.supply_pressure;
+                let rate = (ps - self.previous_supply_pressure) / p.sample_period;
+                let leakage = h.leakage_coefficient * ps;
+                let w_ff = feedforward::motor_speed(
+                    rate,
+                    h.supply_stiffness(),
+                    pred.total_flow(),
+                    leakage,
+                    h.pump_displacement,
+                    p.max_motor_speed,
+                );
+                let valves = [
+                    self.pi[0].command(pred.openings[0], &gains[0], errors[0]),
+                    self.pi[1].command(pred.openings[1], &gains[1], errors[1]),
+                ];
+                // The motor P term acts through the pressure-setting axis, also at rest,
+                // where it makes up for what the leakage estimate misses.
+                let j = pred.pressure_setter;
+                out.motor_speed_command = motor_speed_command(
+                    w_ff,
+                    p.motor_kp,
+                    errors[j],
+                    valves[j].command,
+                    p.max_motor_speed,
+                );
+                out.motor_speed_feedforward = w_ff;
+                out.valve_feedforward = pred.openings;
+                out.supply_pressure_prediction = ps;
+                out.supply_pressure_rate = rate;
+                out.leakage_flow = leakage;
+                out.master_actuator = pred.master().map_or(0, |j| j as i32 + 1);
+                valves
+            }
+        };
+        out.valve_command = [valves[0].command, valves[1].command];
+        Evaluation {
+            outputs: out,
+            demand,
+            errors,
+            valves,
+            gains,
+        }
+    }
+
+    /// Process the pending sample instant: outputs, then advance every state by Ts.
+    fn sample(&mut self) {
+        let ev = self.evaluate();
+        self.outputs = ev.outputs;
+        let ts = self.params.sample_period;
+        let d = Discretisation::new(2.0 * PI * self.params.filter_frequency, ts);
+        for i in 0..2 {
+            self.filters[i].advance(&d, ev.demand[i]);
+            self.pi[i].advance(&ev.valves[i], &ev.gains[i], ev.errors[i], ts);
+        }
+        self.previous_supply_pressure = ev.outputs.supply_pressure_prediction;
+        self.next_sample += 1;
+    }
+
+    /// Every Real and Integer parameter within its declared range (the FMI layer refuses
+    /// out-of-range values; this guards direct users of the rlib).
+    pub fn check_parameters(&self) -> Result<(), String> {
+        for v in Self::variables() {
+            if v.causality != model_description::Causality::Parameter {
+                continue;
+            }
+            match &v.kind {
+                Kind::Real(r) => {
+                    let x = (r.get)(self);
+                    let ok = x.is_finite()
+                        && r.min.map_or(true, |m| x >= m)
+                        && r.max.map_or(true, |m| x <= m);
+                    if !ok {
+                        return Err(format!(
+                            "parameter {} = {x} is outside {:?}..{:?}",
+                            v.name, r.min, r.max
+                        ));
+                    }
+                }
+                Kind::Integer(i) => {
+                    let x = (i.get)(self);
+                    if i.min.is_some_and(|m| x < m) || i.max.is_some_and(|m| x > m) {
+                        return Err(format!("parameter {} = {x} is out of range", v.name));
+                    }
+                }
+                Kind::Boolean(_) => {}
+            }
+        }
+        Ok(())
+    }
+}
+
+impl CoSimModel for Controller {
+    fn info() -> &'static ModelInfo {
+        &INFO
+    }
+
+    fn variables() -> &'static [Variable<Self>] {
+        static VARS: OnceLock<Vec<Variable<Controller>>> = OnceLock::new();
+        VARS.get_or_init(crate::variables::table)
+    }
+
+    fn new() -> Self {
+        Controller::with(Params::default(), crate::variables::start_inputs(), 0.0)
+    }
+
+    fn setup_experiment(&mut self, start_time: f64, _tolerance: Option<f64>) {
+        self.start_time = start_time;
+    }
+
+    fn exit_initialization(&mut self, start_time: f64) -> Result<(), String> {
+        self.check_parameters()?;
+        self.initialise(start_time);
+        Ok(())
+    }
+
+    fn calculate_values(&mut self, time: f64) {
+        if (time - self.next_sample_time()).abs() <= self.tolerance() {
+            self.outputs = self.evaluate().outputs;
+        }
+    }
+
+    fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
+        let end = t + h;
+        let tol = self.tolerance();
+        while self.next_sample_time() < end - tol {
+            self.sample();
+        }
+        if (end - self.next_sample_time()).abs() <= tol {
+            self.outputs = self.evaluate().outputs;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,173 @@
+//! The controller's parameters: mode, sampling, gains, limits, and its own model of the arm
+//! and the hydraulics (separate from the plant's, so a model mismatch can be studied).
+
+use crate::feedforward::{Actuator, Pressures};
+use arm_model::ArmParams;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// Control method (enumeration type `Mode` of the model description).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Mode {
+    /// Fixed supply pressure, PI valve control (eq 23).
+    Fpvc = 1,
+    /// Variable supply pressure from the load prediction (eqs 6-22).
+    Vpvc = 2,
+}
+
+impl Mode {
+    pub fn from_i32(v: i32) -> Option<Mode> {
+        match v {
+            1 => Some(Mode::Fpvc),
+            2 => Some(Mode::Vpvc),
+            _ => None,
+        }
+    }
+}
+
+/// Proportional and integral gain of one valve's position loop (eq 22/23), per metre of
+/// cylinder position error.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PiGains {
+    /// 1/m
+    pub kp: f64,
+    /// 1/(m s)
+    pub ki: f64,
+}
+
+/// The controller's model of the hydraulics (eqs 6-19).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct HydraulicModel {
+    /// Valve constant Kv, m^3/(s sqrt(Pa)), per metering land at full opening.
+    pub kv: f64,
+    /// Piston area Ap, m^2.
+    pub ap: f64,
+    /// Annulus area Ar, m^2.
+    pub ar: f64,
+    /// Return pressure Pr, Pa.
+    pub pr: f64,
+    /// Cavitation threshold Pth, Pa.
+    pub pth: f64,
+    /// Effective bulk modulus B of the supply oil, Pa.
+    pub bulk_modulus: f64,
+    /// Supply hose volume Vps, m^3.
+    pub supply_volume: f64,
+    /// Pump displacement Dp, m^3/rad.
+    pub pump_displacement: f64,
+    /// Laminar leakage coefficient of valves + pump, m^3/(s Pa): the leakage estimate of eq 19
+    /// is `leakage_coefficient * PS` (0 gives the paper's eq 19).
+    pub leakage_coefficient: f64,
+    /// Viscous damping Kf of the cylinders, N s/m (eq 26).
+    pub cylinder_damping: f64,
+}
+
+impl Default for HydraulicModel {
+    fn default() -> Self {
+        HydraulicModel {
+            // 5 L/min at 35 bar per land (arm-parameters.md 1.4).
+            kv: 5.0 / 60000.0 / (35e5f64).sqrt(),
+            ap: 2.01e-4,
+            ar: 1.23e-4,
+            pr: 1e5,
+            pth: 2e5,
+            bulk_modulus: 0.15e9,
+            supply_volume: 20e-6,
+            pump_displacement: 3.14e-6 / (2.0 * PI),
+            // Two valves' null leakage (4.4e-13 each) + the pump's (7.5e-13), arm-parameters.md 1.4.
+            leakage_coefficient: 2.0 * 4.4e-13 + 7.5e-13,
+            // Identified against the paper's FPVC rise times (arm-parameters.md 1.5).
+            cylinder_damping: 2500.0,
+        }
+    }
+}
+
+impl HydraulicModel {
+    pub fn actuator(&self) -> Actuator {
+        Actuator {
+            ap: self.ap,
+            ar: self.ar,
+            kv: self.kv,
+        }
+    }
+    pub fn pressures(&self) -> Pressures {
+        Pressures {
+            pr: self.pr,
+            pth: self.pth,
+        }
+    }
+    /// K = B / Vps, the supply hose stiffness of eq 19 (Pa/m^3).
+    pub fn supply_stiffness(&self) -> f64 {
+        self.bulk_modulus / self.supply_volume
+    }
+}
+
+/// Every parameter of the controller. SI units.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Params {
+    pub mode: Mode,
+    /// Ts, s.
+    pub sample_period: f64,
+    /// Corner frequency of the demand filter, Hz (critically damped, 3rd order).
+    pub filter_frequency: f64,
+    pub fpvc_gains: [PiGains; 2],
+    pub vpvc_gains: [PiGains; 2],
+    /// KP_motor of eq 21, rad/(s m).
+    pub motor_kp: f64,
+    /// Constant FPVC motor speed command, rad/s.
+    pub fpvc_motor_speed: f64,
+    /// FPVC supply pressure (the relief setting), reported as the prediction, Pa.
+    pub fpvc_supply_pressure: f64,
+    /// Lowest supply pressure VPVC asks for, Pa.
+    pub supply_pressure_floor: f64,
+    /// Below this demanded cylinder speed an axis counts as at rest, m/s.
+    pub rest_speed: f64,
+    /// Motor speed limit, rad/s.
+    pub max_motor_speed: f64,
+    /// The arm model of the load prediction (hand mass `m3`).
+    pub arm: ArmParams,
+    pub hydraulics: HydraulicModel,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            mode: Mode::Vpvc,
+            sample_period: 1e-3,
+            filter_frequency: 20.0,
+            fpvc_gains: [
+                PiGains { kp: 70.0, ki: 10.0 },
+                PiGains { kp: 90.0, ki: 10.0 },
+            ],
+            vpvc_gains: [
+                PiGains {
+                    kp: 100.0,
+                    ki: 10.0,
+                },
+                PiGains {
+                    kp: 120.0,
+                    ki: 10.0,
+                },
+            ],
+            motor_kp: 3000.0,
+            // 1500 rpm: 4.7 L/min, above the 2.85 L/min peak of the Table-2 motions plus
+            // 0.37 L/min of leakage at 38 bar, so the relief valve always has flow to regulate.
+            fpvc_motor_speed: 1500.0 * PI / 30.0,
+            fpvc_supply_pressure: 38e5,
+            supply_pressure_floor: 5e5,
+            rest_speed: 1e-4,
+            max_motor_speed: 3000.0 * PI / 30.0,
+            arm: ArmParams::default(),
+            hydraulics: HydraulicModel::default(),
+        }
+    }
+}
+
+impl Params {
+    /// The valve gains of the active mode.
+    pub fn gains(&self) -> [PiGains; 2] {
+        match self.mode {
+            Mode::Fpvc => self.fpvc_gains,
+            Mode::Vpvc => self.vpvc_gains,
+        }
+    }
+}
