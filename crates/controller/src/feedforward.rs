@@ -420,3 +420,70 @@ mod tests {
         assert!(close(r.openings[0], 0.2371708, 1e-6));
     }
 }
+
+#[cfg(test)]
+mod properties {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// The paper's cylinder and valve.
+    const A: Actuator = Actuator {
+        ap: 2.01e-4,
+        ar: 1.23e-4,
+        kv: 4.454e-8,
+    };
+    const P: Pressures = Pressures { pr: 1e5, pth: 2e5 };
+
+    fn speed() -> impl Strategy<Value = f64> {
+        prop_oneof![-0.3..0.3f64, -1e-4..1e-4f64, Just(0.0), -1e6..1e6f64]
+    }
+    fn force() -> impl Strategy<Value = f64> {
+        prop_oneof![-800.0..800.0f64, -1e9..1e9f64]
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(2000))]
+
+        #[test]
+        fn openings_within_limits_and_finite(
+            v0 in speed(), f0 in force(), v1 in speed(), f1 in force(),
+            floor in 0.0..100e5f64, rest in 0.0..1e-3f64,
+        ) {
+            let d = [AxisDemand { v: v0, force: f0 }, AxisDemand { v: v1, force: f1 }];
+            let r = predict(&[A, A], &P, &d, floor, rest);
+            prop_assert!(r.supply_pressure.is_finite() && r.supply_pressure >= floor);
+            for (i, x) in r.openings.iter().enumerate() {
+                prop_assert!(x.is_finite() && (-1.0..=1.0).contains(x));
+                // Openings point the way the demand moves (or are closed at rest).
+                prop_assert!(*x == 0.0 || x.signum() == d[i].v.signum());
+                if r.requirements[i].at_rest {
+                    prop_assert_eq!(*x, 0.0);
+                }
+            }
+            // Every axis's requirement is met: PS covers it.
+            for q in &r.requirements {
+                prop_assert!(r.supply_pressure >= q.supply_pressure);
+            }
+            let w = motor_speed(1e9, 7.5e12, r.total_flow(), 1e-12 * r.supply_pressure, 5e-7, 314.0);
+            prop_assert!(w.is_finite() && (0.0..=314.0).contains(&w));
+        }
+
+        /// Eq 17/18 give +-1 at their own PSO (eqs 6/9), for any speed and load.
+        #[test]
+        fn eq17_18_give_full_opening_at_their_own_pso(v in -0.3..0.3f64, f in -800.0..800.0f64) {
+            // Below ~1 mm/s the radicand PS Ap - Pr Ar - F is a small difference of large
+            // terms (cancellation: 5e-3 N left of 800 N at 1 mm/s), so x = 1 only to ~1e-8.
+            prop_assume!(v.abs() > 1e-3);
+            let pso = A.supply_pressure_fully_open(&P, v, f);
+            let x = A.opening_at_supply_pressure(&P, pso, v, f);
+            prop_assert!((x - v.signum()).abs() < 1e-9, "x = {x}");
+            // Above PSO the valve needs less than full opening; the master at PSC needs <= 1.
+            let x_hi = A.opening_at_supply_pressure(&P, pso + 1e5, v, f);
+            prop_assert!(x_hi.abs() < 1.0);
+            let psc = A.supply_pressure_cavitation_limit(&P, v, f);
+            if psc >= pso {
+                prop_assert!(A.opening_at_cavitation_limit(&P, psc, v).abs() <= 1.0);
+            }
+        }
+    }
+}

@@ -5,7 +5,7 @@
 use arm_model::{CylinderMount, Joint};
 
 /// How far beyond each end stop an angle may go before the controller clamps it: 2 mm of
-/// rod travel, about 3 deg. The plant's end stops (penalty springs) stay well inside this,
+/// rod travel (3 to 7 deg: the lever arm is shortest at the ends). The plant's end stops (penalty springs) stay well inside this,
 /// and within it the lever arm stays above 14 mm (it falls to zero where the triangle folds,
 /// 4.1 mm below the retracted end), so no division by the lever arm can blow up.
 pub const END_STOP_MARGIN: f64 = 2e-3;

@@ -148,8 +148,13 @@ impl Controller {
         let k = kinematics();
         self.start_time = start_time;
         self.next_sample = 0;
-        for i in 0..2 {
-            self.filters[i] = DemandFilter::at_rest(k[i].clamp_angle(self.inputs.angle_demand[i]));
+        for ((f, k), &u) in self
+            .filters
+            .iter_mut()
+            .zip(k)
+            .zip(&self.inputs.angle_demand)
+        {
+            *f = DemandFilter::at_rest(k.clamp_angle(u));
         }
         self.pi = [ValvePi::default(); 2];
         self.previous_supply_pressure = 0.0;
@@ -307,8 +312,8 @@ impl Controller {
                 Kind::Real(r) => {
                     let x = (r.get)(self);
                     let ok = x.is_finite()
-                        && r.min.map_or(true, |m| x >= m)
-                        && r.max.map_or(true, |m| x <= m);
+                        && !matches!(r.min, Some(m) if x < m)
+                        && !matches!(r.max, Some(m) if x > m);
                     if !ok {
                         return Err(format!(
                             "parameter {} = {x} is outside {:?}..{:?}",

@@ -1,0 +1,43 @@
+//! do_step and calculate_values must not allocate: counted with a global allocator.
+
+use controller::Controller;
+use fmi_export::CoSimModel;
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+struct Counting;
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        System.alloc(layout)
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        System.dealloc(ptr, layout)
+    }
+}
+
+#[global_allocator]
+static A: Counting = Counting;
+
+#[test]
+fn hot_path_does_not_allocate() {
+    for mode in [controller::Mode::Vpvc, controller::Mode::Fpvc] {
+        let mut c = Controller::new();
+        c.params.mode = mode;
+        c.exit_initialization(0.0).unwrap();
+        let before = ALLOCATIONS.load(Ordering::SeqCst);
+        let mut t = 0.0;
+        for k in 0..2000 {
+            let s = (k as f64 * 0.003).sin();
+            c.inputs.angle_demand = [-0.5 + 0.5 * s, 1.7 - 0.5 * s];
+            c.inputs.angle = [-0.5 + 0.45 * s, 1.7 - 0.45 * s];
+            c.calculate_values(t);
+            c.do_step(t, 1e-3).unwrap();
+            t += 1e-3;
+        }
+        c.do_step(t, 0.0105).unwrap();
+        assert_eq!(ALLOCATIONS.load(Ordering::SeqCst), before, "{mode:?}");
+    }
+}
