@@ -140,7 +140,7 @@ impl Params {
         if self.motor.eta_hm > 1.0 {
             return Err("pump.efficiency must be at most 1".into());
         }
-        if !(self.pressure_floor < self.return_pressure) {
+        if self.pressure_floor.is_nan() || self.pressure_floor >= self.return_pressure {
             return Err("cavitation.pressure_floor must be below the return pressure".into());
         }
         for v in [
@@ -189,8 +189,10 @@ mod tests {
         let mut p = Params::default();
         p.lands.kv = -1.0;
         assert!(p.validate().unwrap_err().contains("valve.flow_gain"));
-        let mut p = Params::default();
-        p.hand_mass = f64::NAN;
+        let p = Params {
+            hand_mass: f64::NAN,
+            ..Params::default()
+        };
         assert!(p.validate().unwrap_err().contains("hand.mass"));
     }
 }

@@ -233,3 +233,88 @@ pub static INFO: ModelInfo = ModelInfo {
     can_handle_variable_communication_step_size: true,
     documentation_html: include_str!("documentation.html"),
 };
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use model_description::{check_table, model_description_xml, Causality};
+
+    const INTERFACE: &[(&str, Causality)] = &[
+        ("shoulder.valve_command", Causality::Input),
+        ("elbow.valve_command", Causality::Input),
+        ("motor.speed_command", Causality::Input),
+        ("shoulder.angle", Causality::Output),
+        ("elbow.angle", Causality::Output),
+        ("shoulder.angular_velocity", Causality::Output),
+        ("elbow.angular_velocity", Causality::Output),
+        ("shoulder.cylinder_position", Causality::Output),
+        ("elbow.cylinder_position", Causality::Output),
+        ("shoulder.spool_position", Causality::Output),
+        ("elbow.spool_position", Causality::Output),
+        ("shoulder.pressure_a", Causality::Output),
+        ("shoulder.pressure_b", Causality::Output),
+        ("elbow.pressure_a", Causality::Output),
+        ("elbow.pressure_b", Causality::Output),
+        ("shoulder.force", Causality::Output),
+        ("elbow.force", Causality::Output),
+        ("supply_pressure", Causality::Output),
+        ("motor.speed", Causality::Output),
+        ("hydraulic_power", Causality::Output),
+        ("hydraulic_energy", Causality::Output),
+        ("valve_power", Causality::Output),
+        ("pump.power", Causality::Output),
+        ("relief.power", Causality::Output),
+        ("motor.electrical_power", Causality::Output),
+        ("relief.cracking_pressure", Causality::Parameter),
+        ("shoulder.angle_start", Causality::Parameter),
+        ("elbow.angle_start", Causality::Parameter),
+        ("hand.mass", Causality::Parameter),
+    ];
+
+    #[test]
+    fn table_is_valid_and_carries_the_interface() {
+        let t = table();
+        check_table(t, INFO.enumerations).unwrap();
+        for (name, causality) in INTERFACE {
+            let v = t
+                .iter()
+                .find(|v| v.name == *name)
+                .unwrap_or_else(|| panic!("{name} missing"));
+            assert_eq!(v.causality, *causality, "{name}");
+        }
+        for v in t.iter().filter(|v| v.causality == Causality::Output) {
+            assert_eq!(
+                v.depends_on,
+                Some(&[][..]),
+                "{} must not depend on inputs",
+                v.name
+            );
+        }
+        let xml = model_description_xml(&INFO, t);
+        assert!(xml.contains("arm_plant"));
+    }
+
+    #[test]
+    fn setters_reach_the_parameters() {
+        let t = table();
+        let mut m = Plant::default();
+        for v in t.iter() {
+            if let model_description::Kind::Real(r) = &v.kind {
+                if let (Some(set), Some(start)) = (r.set, r.start) {
+                    set(&mut m, start);
+                    assert!(
+                        ((r.get)(&m) - start).abs() <= 1e-12 * start.abs(),
+                        "{}",
+                        v.name
+                    );
+                }
+            }
+        }
+        assert_eq!(m.params.lands, Params::DEFAULT.lands);
+        let find = |n: &str| t.iter().find(|v| v.name == n).unwrap();
+        if let model_description::Kind::Real(r) = &find("relief.cracking_pressure").kind {
+            (r.set.unwrap())(&mut m, 38e5);
+        }
+        assert_eq!(m.params.supply.cracking_pressure, 38e5);
+    }
+}

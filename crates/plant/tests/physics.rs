@@ -49,7 +49,10 @@ fn supply_pressure_rises_at_b_over_vps_times_pump_flow() {
     let k = p.bulk_modulus / p.supply.hose_volume;
     let rise = m.out.supply_pressure - ps0;
     let expected = k * p.supply.displacement * int_w;
-    assert!((rise / expected - 1.0).abs() < 1e-3, "rise {rise} vs {expected}");
+    assert!(
+        (rise / expected - 1.0).abs() < 1e-3,
+        "rise {rise} vs {expected}"
+    );
     // (the speed loop lets the pump slow down as the load torque grows: 5.8 of 7.5 bar)
     assert!(int_w > 0.7 * w_cmd * n as f64 * h);
 }
@@ -64,7 +67,11 @@ fn relief_valve_holds_its_cracking_pressure() {
     }
     let o = m.out;
     let pc = p.supply.cracking_pressure;
-    assert!(o.supply_pressure > pc && o.supply_pressure < pc + 1e5, "PS {}", o.supply_pressure);
+    assert!(
+        o.supply_pressure > pc && o.supply_pressure < pc + 1e5,
+        "PS {}",
+        o.supply_pressure
+    );
     // what the relief passes is the pump flow less the leakage
     let leaks = o.pump_leakage + o.valve_flow[0] + o.valve_flow[1];
     assert!((o.relief_flow / (o.pump_flow - leaks) - 1.0).abs() < 1e-3);
@@ -114,6 +121,7 @@ fn cylinder_speed_for_an_opening_and_a_load_follows_the_orifice_equation() {
 }
 
 #[test]
+#[allow(clippy::needless_range_loop)]
 fn arm_holds_still_with_valves_closed() {
     // Without leakage a closed valve locks the oil: the start pressures hold gravity exactly.
     for hand in [0.0, 1.0] {
@@ -125,7 +133,11 @@ fn arm_holds_still_with_valves_closed() {
             m.advance(1e-3).unwrap();
         }
         for i in 0..2 {
-            assert!((m.out.angle[i] - q0[i]).abs() < 1e-6, "hand {hand}: {:?} vs {q0:?}", m.out.angle);
+            assert!(
+                (m.out.angle[i] - q0[i]).abs() < 1e-6,
+                "hand {hand}: {:?} vs {q0:?}",
+                m.out.angle
+            );
         }
     }
     // With the default leakage (and the pump keeping the supply up: with the pump stopped,
@@ -136,7 +148,11 @@ fn arm_holds_still_with_valves_closed() {
     let mut m = plant(p, [0.0, 0.0], 250.0);
     let d = m.derivatives();
     for i in 0..2 {
-        assert!(d[idx::QD[i]].abs() < 1e-6, "start acceleration {}", d[idx::QD[i]]);
+        assert!(
+            d[idx::QD[i]].abs() < 1e-6,
+            "start acceleration {}",
+            d[idx::QD[i]]
+        );
     }
     let o = m.out;
     let x0 = o.cylinder_position;
@@ -149,7 +165,10 @@ fn arm_holds_still_with_valves_closed() {
         let v_pred = q_a / p.cylinder.ap;
         let v = (m.out.cylinder_position[i] - x0[i]) / 0.1;
         assert!(v_pred.abs() > 1e-4, "a leaking valve creeps");
-        assert!((v / v_pred - 1.0).abs() < 0.1, "creep {v} m/s vs {v_pred} m/s");
+        assert!(
+            (v / v_pred - 1.0).abs() < 0.1,
+            "creep {v} m/s vs {v_pred} m/s"
+        );
     }
 }
 
@@ -186,9 +205,13 @@ fn free_swing_follows_the_rigid_body_model() {
             let k2 = f(std::array::from_fn(|i| s[i] + 0.5 * h * k1[i]));
             let k3 = f(std::array::from_fn(|i| s[i] + 0.5 * h * k2[i]));
             let k4 = f(std::array::from_fn(|i| s[i] + h * k3[i]));
-            s = std::array::from_fn(|i| s[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
+            s = std::array::from_fn(|i| {
+                s[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+            });
         }
-        max_err = max_err.max((m.out.angle[0] - s[0]).abs()).max((m.out.angle[1] - s[1]).abs());
+        max_err = max_err
+            .max((m.out.angle[0] - s[0]).abs())
+            .max((m.out.angle[1] - s[1]).abs());
         max_rate = max_rate.max(s[3].abs());
     }
     assert!(max_rate > 2.0, "it must actually swing: {max_rate}");
@@ -214,12 +237,22 @@ fn end_stops_hold_the_rod_inside_the_stroke() {
         }
         for i in 0..2 {
             // impact penetration below 1 mm (about v sqrt(m/k)), then at rest on the stop
-            assert!(lo[i] > -1e-3 && hi[i] < stroke + 1e-3, "dir {dir}: {lo:?} {hi:?}");
+            assert!(
+                lo[i] > -1e-3 && hi[i] < stroke + 1e-3,
+                "dir {dir}: {lo:?} {hi:?}"
+            );
             let at_stop = if dir > 0.0 { hi[i] } else { lo[i] };
             assert!((at_stop - if dir > 0.0 { stroke } else { 0.0 }).abs() < 1e-3);
             let end = m.out.cylinder_position[i];
-            assert!((end - if dir > 0.0 { stroke } else { 0.0 }).abs() < 1e-4, "rests at {end}");
-            assert!(m.out.cylinder_velocity[i].abs() < 1e-4, "{:?}", m.out.cylinder_velocity);
+            assert!(
+                (end - if dir > 0.0 { stroke } else { 0.0 }).abs() < 1e-4,
+                "rests at {end}"
+            );
+            assert!(
+                m.out.cylinder_velocity[i].abs() < 1e-4,
+                "{:?}",
+                m.out.cylinder_velocity
+            );
         }
     }
 }
@@ -228,7 +261,10 @@ fn end_stops_hold_the_rod_inside_the_stroke() {
 struct Lcg(u64);
 impl Lcg {
     fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         (self.0 >> 11) as f64 / (1u64 << 53) as f64
     }
 }
@@ -243,21 +279,42 @@ fn random_run(seed: u64, seconds: f64, p: Params) -> (Plant, bool, bool) {
     let stroke = p.cylinder.stroke;
     while t < seconds {
         if t >= next_switch {
-            let pick = |r: f64| if r < 0.4 { 1.0 } else if r < 0.8 { -1.0 } else { 2.0 * r - 1.0 };
+            let pick = |r: f64| {
+                if r < 0.4 {
+                    1.0
+                } else if r < 0.8 {
+                    -1.0
+                } else {
+                    2.0 * r - 1.0
+                }
+            };
             m.inputs.valve_command = [pick(rng.next()), pick(rng.next())];
             let r = rng.next();
-            m.inputs.speed_command = if r < 0.3 { 0.0 } else if r < 0.7 { 1e4 } else { 400.0 * r };
+            m.inputs.speed_command = if r < 0.3 {
+                0.0
+            } else if r < 0.7 {
+                1e4
+            } else {
+                400.0 * r
+            };
             next_switch = t + 0.2 + 1.5 * rng.next();
         }
         let h = [1e-4, 1e-3, 1e-3, 4e-3, 2e-2][(rng.next() * 5.0) as usize % 5];
         m.advance(h).unwrap();
         t += h;
         let y = &m.y;
-        assert!(y.iter().all(|v| v.is_finite()), "non-finite state at t = {t}: {y:?}");
+        assert!(
+            y.iter().all(|v| v.is_finite()),
+            "non-finite state at t = {t}: {y:?}"
+        );
         for i in 0..2 {
             assert!(y[idx::X[i]].abs() <= 1.0);
             for k in [idx::PA[i], idx::PB[i]] {
-                assert!(y[k] >= p.pressure_floor && y[k] < 500e5, "pressure {} at t = {t}", y[k]);
+                assert!(
+                    y[k] >= p.pressure_floor && y[k] < 500e5,
+                    "pressure {} at t = {t}",
+                    y[k]
+                );
             }
             let xp = m.out.cylinder_position[i];
             assert!(xp > -1e-3 && xp < stroke + 1e-3, "rod at {xp} m, t = {t}");
@@ -289,11 +346,18 @@ fn energy_balances_within_one_percent() {
     // Relief flowing, end stops hit and chambers cavitating: the pump's energy must equal
     // throttling + actuator work + relief + leakage + return line + cavitation + storage.
     let (m, cav, stop) = random_run(11, 6.0, fpvc_params());
-    assert!(cav && stop, "this sequence must cavitate ({cav}) and hit a stop ({stop})");
+    assert!(
+        cav && stop,
+        "this sequence must cavitate ({cav}) and hit a stop ({stop})"
+    );
     let e = m.energies();
     assert!(e.relief > 0.1 * e.pump, "relief must flow: {e:?}");
     let res = m.energy_residual();
-    assert!(res.abs() < 0.01 * e.pump, "residual {res} J of {} J", e.pump);
+    assert!(
+        res.abs() < 0.01 * e.pump,
+        "residual {res} J of {} J",
+        e.pump
+    );
     // the sinks are each non-negative, as dissipations must be
     for v in [e.throttling, e.leakage, e.relief, e.return_line] {
         assert!(v >= 0.0, "{e:?}");
@@ -319,7 +383,12 @@ fn sine_run(tol: f64, seconds: f64, comm: f64) -> Vec<[f64; 4]> {
             0.2 * (2.0 * PI * 0.6 * t).cos() - 0.025,
         ];
         m.advance(comm).unwrap();
-        rec.push([m.out.angle[0], m.out.angle[1], m.out.supply_pressure, m.out.pressure_a[0]]);
+        rec.push([
+            m.out.angle[0],
+            m.out.angle[1],
+            m.out.supply_pressure,
+            m.out.pressure_a[0],
+        ]);
     }
     rec
 }
@@ -338,14 +407,14 @@ fn max_diff(a: &[[f64; 4]], b: &[[f64; 4]], stride: usize) -> [f64; 4] {
 #[test]
 fn converged_tightening_the_tolerance_changes_little() {
     // Bound: at the default tolerance (1e-6) the angles differ from a 1e-9 reference by
-    // less than 1e-4 rad (0.006 deg) and the pressures by less than 0.05 bar, over 3 s of
-    // the sine test with the relief flowing.
+    // less than 1e-6 rad and the pressures by less than 1e3 Pa (0.01 bar), over 3 s of the
+    // sine test with the relief flowing (measured: 5e-9 rad and 20 Pa).
     let a = sine_run(1e-6, 3.0, 1e-3);
     let b = sine_run(1e-9, 3.0, 1e-3);
     let d = max_diff(&a, &b, 1);
     eprintln!("tolerance 1e-6 vs 1e-9: {d:?}");
-    assert!(d[0] < 1e-4 && d[1] < 1e-4, "{d:?}");
-    assert!(d[2] < 5e3 && d[3] < 5e3, "{d:?}");
+    assert!(d[0] < 1e-6 && d[1] < 1e-6, "{d:?}");
+    assert!(d[2] < 1e3 && d[3] < 1e3, "{d:?}");
 }
 
 #[test]
@@ -358,11 +427,19 @@ fn communication_step_does_not_change_the_result() {
         let mut out = Vec::new();
         for k in 0..200 {
             let t = k as f64 * 1e-2;
-            m.inputs.valve_command = [0.3 * (2.0 * PI * 0.5 * t).sin(), -0.3 * (2.0 * PI * 0.6 * t).sin()];
+            m.inputs.valve_command = [
+                0.3 * (2.0 * PI * 0.5 * t).sin(),
+                -0.3 * (2.0 * PI * 0.6 * t).sin(),
+            ];
             for _ in 0..sub {
                 m.advance(1e-2 / sub as f64).unwrap();
             }
-            out.push([m.out.angle[0], m.out.angle[1], m.out.supply_pressure, m.out.pressure_a[0]]);
+            out.push([
+                m.out.angle[0],
+                m.out.angle[1],
+                m.out.supply_pressure,
+                m.out.pressure_a[0],
+            ]);
         }
         out
     };
