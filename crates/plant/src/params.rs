@@ -79,7 +79,7 @@ impl Params {
         bulk_modulus: 0.15e9,
         return_pressure: 1e5,
         pressure_floor: -1e5,
-        supply_pressure_start: 10e5,
+        supply_pressure_start: 38e5,
         angle_start: [-30.0 * PI / 180.0, 90.0 * PI / 180.0],
         hand_mass: 0.0,
         tolerance: 1e-6,
