@@ -37,6 +37,21 @@ def any_fmu(request):
     return _fmu_path(request.param)
 
 
+# fmpy's logger proxy (which formats the printf-style message) keeps ONE logger in a C
+# static, so all instances share one callback struct that lives for the whole session.
+MESSAGES = []
+
+
+def _log(env, instance, status, category, message):
+    MESSAGES.append((instance.decode(), status, category.decode(), message.decode()))
+
+
+_LOGGER = fmi2CallbackLoggerTYPE(_log)
+CALLBACKS = fmi2CallbackFunctions()
+CALLBACKS.logger = _LOGGER
+addLoggerProxy(ctypes.byref(CALLBACKS))
+
+
 class Loaded:
     """An extracted FMU with its model description, able to create logged instances."""
 
@@ -46,26 +61,17 @@ class Loaded:
         self.dir = extract(str(path), unzipdir=tempfile.mkdtemp(prefix="vpvc-"))
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
         self.var = {v.name: v for v in self.md.modelVariables}
-        self.messages = []
-        self._callbacks = []
+        MESSAGES.clear()
+        self.messages = MESSAGES
 
     def slave(self, name="instance", logging_on=False):
-        messages = self.messages
-
-        def log(env, instance, status, category, message):
-            messages.append((instance.decode(), status, category.decode(), message.decode()))
-
-        callbacks = fmi2CallbackFunctions()
-        callbacks.logger = fmi2CallbackLoggerTYPE(log)
-        addLoggerProxy(ctypes.byref(callbacks))  # formats the printf-style message
-        self._callbacks.append((callbacks, log))  # keep alive
         s = FMU2Slave(
             guid=self.md.guid,
             unzipDirectory=self.dir,
             modelIdentifier=self.md.coSimulation.modelIdentifier,
             instanceName=name,
         )
-        s.instantiate(callbacks=callbacks, loggingOn=logging_on)
+        s.instantiate(callbacks=CALLBACKS, loggingOn=logging_on)
         return s
 
     def errors(self, instance):

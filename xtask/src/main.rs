@@ -100,6 +100,13 @@ fn ensure_libclang() -> Result<PathBuf> {
                 return Some(p);
             }
         }
+        // libclang.so, libclang.so.1 or libclang-14.so (not libclang-cpp).
+        let is_libclang = |n: &str| {
+            n.starts_with("libclang.so")
+                || (n.starts_with("libclang-")
+                    && n.as_bytes().get(9).is_some_and(u8::is_ascii_digit)
+                    && n.contains(".so"))
+        };
         let mut dirs: Vec<PathBuf> = fs::read_dir("/usr/lib")
             .ok()?
             .flatten()
@@ -110,15 +117,15 @@ fn ensure_libclang() -> Result<PathBuf> {
             })
             .map(|p| p.join("lib"))
             .collect();
+        // Newest LLVM first, then the multiarch directory.
         dirs.sort();
+        dirs.reverse();
         dirs.push("/usr/lib/x86_64-linux-gnu".into());
-        dirs.into_iter().rev().find(|d| {
+        dirs.into_iter().find(|d| {
             fs::read_dir(d)
                 .map(|rd| {
-                    rd.flatten().any(|e| {
-                        e.file_name().to_string_lossy().starts_with("libclang")
-                            && e.file_name().to_string_lossy().contains(".so")
-                    })
+                    rd.flatten()
+                        .any(|e| is_libclang(&e.file_name().to_string_lossy()))
                 })
                 .unwrap_or(false)
         })
