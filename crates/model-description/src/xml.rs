@@ -98,6 +98,10 @@ pub fn model_description_xml<M>(info: &ModelInfo, vars: &[Variable<M>]) -> Strin
         x.open("UnitDefinitions", &[]);
         for name in used {
             let def = units::unit_definition(name).unwrap_or_else(|| panic!("unknown unit {name}"));
+            if def.base.is_none() && def.display_units.is_empty() {
+                x.empty("Unit", &[("name", name.into())]);
+                continue;
+            }
             x.open("Unit", &[("name", name.into())]);
             if let Some(base) = def.base {
                 let mut a = Vec::new();
@@ -304,4 +308,137 @@ pub fn model_description_xml<M>(info: &ModelInfo, vars: &[Variable<M>]) -> Strin
     let mut s = String::from_utf8(x.0.into_inner()).expect("utf-8");
     s.push('\n');
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{DefaultExperiment, EnumerationType, Variable};
+
+    struct M {
+        x: f64,
+        mode: i32,
+    }
+
+    static INFO: ModelInfo = ModelInfo {
+        model_name: "m",
+        model_identifier: "m",
+        description: "test <model> & \"quotes\"",
+        author: "a",
+        version: "1",
+        license: "MIT",
+        default_experiment: DefaultExperiment {
+            start_time: 0.0,
+            stop_time: 2.0,
+            tolerance: None,
+            step_size: 1e-3,
+        },
+        enumerations: &[EnumerationType {
+            name: "Mode",
+            description: "mode",
+            items: &[("A", 1, "a"), ("B", 2, "b")],
+        }],
+        can_handle_variable_communication_step_size: true,
+        documentation_html: "",
+    };
+
+    fn vars() -> Vec<Variable<M>> {
+        vec![
+            Variable::real("u", "input")
+                .input()
+                .start(0.0)
+                .unit("rad", Some("deg"))
+                .get_real(|m: &M| m.x)
+                .set_real(|m: &mut M, v| m.x = v),
+            Variable::real("y", "output")
+                .output()
+                .unit("Pa", Some("bar"))
+                .get_real(|m: &M| m.x)
+                .depends_on(&[]),
+            Variable::real("z", "output with feedthrough")
+                .output()
+                .get_real(|m: &M| m.x)
+                .depends_on(&["u"]),
+            Variable::enumeration("mode", "mode", "Mode")
+                .fixed_parameter()
+                .start_int(2)
+                .get_int(|m: &M| m.mode)
+                .set_int(|m: &mut M, v| m.mode = v),
+        ]
+    }
+
+    #[test]
+    fn structure_units_and_escaping() {
+        let v = vars();
+        crate::check_table(&v, INFO.enumerations).unwrap();
+        let x = model_description_xml(&INFO, &v);
+        assert!(
+            x.contains(r#"description="test &lt;model&gt; &amp; &quot;quotes&quot;""#),
+            "{x}"
+        );
+        assert!(x.contains(r#"<DisplayUnit name="deg" factor="57.29577951308232"/>"#));
+        assert!(x.contains(r#"<BaseUnit kg="1" m="-1" s="-2"/>"#));
+        assert!(x.contains(r#"<Unknown index="2" dependencies="" dependenciesKind=""/>"#));
+        assert!(x.contains(r#"<Unknown index="3" dependencies="1" dependenciesKind="dependent"/>"#));
+        assert!(x.contains(r#"<Enumeration declaredType="Mode" start="2"/>"#));
+        // Outputs are calculated: no start attribute.
+        let y = &x[x.find(r#"name="y""#).unwrap()..];
+        assert!(!y[..y.find("</ScalarVariable>").unwrap()].contains("start="));
+        // XSD order of the top-level elements.
+        let order = [
+            "<CoSimulation",
+            "<UnitDefinitions",
+            "<TypeDefinitions",
+            "<LogCategories",
+            "<DefaultExperiment",
+            "<ModelVariables",
+            "<ModelStructure",
+        ];
+        let pos: Vec<usize> = order.iter().map(|e| x.find(e).unwrap()).collect();
+        assert!(pos.windows(2).all(|w| w[0] < w[1]));
+    }
+
+    #[test]
+    fn guid_follows_the_declaration() {
+        let a = crate::guid(&INFO, &vars());
+        let mut changed = vars();
+        changed.push(
+            Variable::real("w", "another")
+                .output()
+                .get_real(|m: &M| m.x),
+        );
+        assert_ne!(a, crate::guid(&INFO, &changed));
+        assert_eq!(a, crate::guid(&INFO, &vars()));
+        assert_eq!(a.len(), 38);
+    }
+
+    #[test]
+    fn check_table_catches_mistakes() {
+        let mut v = vars();
+        v.push(
+            Variable::real("u", "duplicate")
+                .output()
+                .get_real(|m: &M| m.x),
+        );
+        assert!(crate::check_table(&v, INFO.enumerations)
+            .unwrap_err()
+            .contains("duplicate"));
+        let v = vec![Variable::real("p", "no start")
+            .fixed_parameter()
+            .get_real(|m: &M| m.x)
+            .set_real(|m: &mut M, x| m.x = x)];
+        assert!(crate::check_table(&v, INFO.enumerations).is_err());
+        let v = vec![Variable::real("q", "bad unit")
+            .output()
+            .unit("furlong", None)
+            .get_real(|m: &M| m.x)];
+        assert!(crate::check_table(&v, INFO.enumerations)
+            .unwrap_err()
+            .contains("unknown unit"));
+        let v = vec![Variable::real("q", "dep")
+            .output()
+            .depends_on(&["nothing"])
+            .get_real(|m: &M| m.x)];
+        assert!(crate::check_table(&v, INFO.enumerations).is_err());
+    }
 }
