@@ -1,1 +1,67 @@
-fn main() {}
+//! The paper's campaign (14 runs, 296 s simulated) as a benchmark, and the master's own cost
+//! per communication step: a run's loop time less the time spent inside the FMUs' doStep
+//! (measured around each call), with the real FMUs (`cargo xtask fmu`, or VPVC_FMU_DIR).
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use harness::cosim::{default_fmu_dir, run_scenario_with, Fmus, RunOptions};
+use harness::paper;
+use harness::scenario::Mode;
+use std::time::Duration;
+
+fn fmus() -> Fmus {
+    let dir = default_fmu_dir();
+    Fmus::load(&dir).unwrap_or_else(|e| panic!("{e}\n(build the FMUs with `cargo xtask fmu`)"))
+}
+
+fn campaign(c: &mut Criterion) {
+    let f = fmus();
+    let scenarios = paper::scenarios();
+    let mut g = c.benchmark_group("campaign");
+    g.sample_size(10).measurement_time(Duration::from_secs(30));
+    for jobs in [1, 0] {
+        let label = if jobs == 0 {
+            "all-cores".to_string()
+        } else {
+            format!("{jobs}-thread")
+        };
+        g.bench_function(format!("paper-14-runs/{label}"), |b| {
+            b.iter(|| paper::run_many(&scenarios, &f, jobs, false).unwrap())
+        });
+    }
+    g.finish();
+}
+
+/// Time per communication step: whole loop, and the master alone (loop minus doStep).
+fn per_step(c: &mut Criterion) {
+    let f = fmus();
+    let mut s = paper::sine_test(3, Mode::Vpvc);
+    s.duration = 2.0;
+    s.startup = Some(0.5);
+    let steps = s.steps() as u32;
+    let mut g = c.benchmark_group("communication-step");
+    g.sample_size(20);
+    g.bench_function("loop", |b| {
+        b.iter_custom(|iters| {
+            let mut total = Duration::ZERO;
+            for _ in 0..iters {
+                let r = run_scenario_with(&s, &f, &RunOptions::default()).unwrap();
+                total += Duration::from_secs_f64(r.timing.loop_s) / steps;
+            }
+            total
+        })
+    });
+    g.bench_function("master-only", |b| {
+        b.iter_custom(|iters| {
+            let mut total = Duration::ZERO;
+            for _ in 0..iters {
+                let r = run_scenario_with(&s, &f, &RunOptions::default()).unwrap();
+                total += Duration::from_secs_f64(r.timing.master_per_step_s().max(0.0));
+            }
+            total
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, campaign, per_step);
+criterion_main!(benches);

@@ -53,8 +53,8 @@ pub struct Common {
     /// Runs in parallel [default: one per core].
     #[arg(long, short, default_value_t = 0)]
     pub jobs: usize,
-    /// Write every N-th communication step to the CSVs (1: all).
-    #[arg(long, default_value_t = 5)]
+    /// Write every N-th communication step to the CSVs (1: all; the metrics always use all).
+    #[arg(long, default_value_t = 10)]
     pub csv_every: usize,
     /// No progress bar.
     #[arg(long)]

@@ -396,9 +396,12 @@ fn wire(scenario: &Scenario, ctrl: &Side, plant: &Side) -> Result<Wiring> {
     Ok(w)
 }
 
+/// (name, value) pairs, in the order they are set.
+pub type Parameters = Vec<(String, f64)>;
+
 /// Parameters as the run sets them: the scenario's, plus the defaults that make it start at
 /// rest on the demand (start angles) and FPVC's 38 bar relief, unless the scenario sets them.
-pub fn effective_parameters(s: &Scenario) -> (Vec<(String, f64)>, Vec<(String, f64)>) {
+pub fn effective_parameters(s: &Scenario) -> (Parameters, Parameters) {
     let controller: Vec<(String, f64)> =
         std::iter::once(("mode".to_string(), s.mode.enumeration_value() as f64))
             .chain(s.controller.iter().map(|(k, v)| (k.clone(), *v)))

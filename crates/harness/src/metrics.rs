@@ -135,13 +135,17 @@ fn mean(v: &[f64]) -> Option<f64> {
     (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
 }
 
-/// Step metrics of one joint: (mean rise, mean rise up, mean rise down, mean steady error (rad), not reached).
-fn joint_steps(
-    t: &[f64],
-    actual: &[f64],
-    demand: &Demand,
-    duration: f64,
-) -> Option<(Option<f64>, Option<f64>, Option<f64>, Option<f64>, usize)> {
+/// Step metrics of one joint, means over its steps.
+struct JointSteps {
+    rise: Option<f64>,
+    rise_up: Option<f64>,
+    rise_down: Option<f64>,
+    /// rad
+    steady: Option<f64>,
+    missed: usize,
+}
+
+fn joint_steps(t: &[f64], actual: &[f64], demand: &Demand, duration: f64) -> Option<JointSteps> {
     let steps = demand.steps(duration);
     if steps.is_empty() {
         return None;
@@ -166,7 +170,13 @@ fn joint_steps(
             ss.push(e);
         }
     }
-    Some((mean(&all), mean(&up), mean(&down), mean(&ss), missed))
+    Some(JointSteps {
+        rise: mean(&all),
+        rise_up: mean(&up),
+        rise_down: mean(&down),
+        steady: mean(&ss),
+        missed,
+    })
 }
 
 /// The metrics of one run. Variables the plant does not have give None.
@@ -191,19 +201,16 @@ pub fn run_metrics(s: &Scenario, rec: &Recording) -> RunMetrics {
         };
         let sh = per("shoulder", &s.demands.shoulder);
         let el = per("elbow", &s.demands.elbow);
-        let pick =
-            |f: fn(&(Option<f64>, Option<f64>, Option<f64>, Option<f64>, usize)) -> Option<f64>| {
-                Joints {
-                    shoulder: sh.as_ref().and_then(f),
-                    elbow: el.as_ref().and_then(f),
-                }
-            };
+        let pick = |f: fn(&JointSteps) -> Option<f64>| Joints {
+            shoulder: sh.as_ref().and_then(f),
+            elbow: el.as_ref().and_then(f),
+        };
         SquareMetrics {
-            rise_time_90_s: pick(|x| x.0),
-            rise_time_90_s_angle_increasing: pick(|x| x.1),
-            rise_time_90_s_angle_decreasing: pick(|x| x.2),
-            steady_state_error_deg: pick(|x| x.3.map(f64::to_degrees)),
-            steps_not_reached: sh.map_or(0, |x| x.4) + el.map_or(0, |x| x.4),
+            rise_time_90_s: pick(|x| x.rise),
+            rise_time_90_s_angle_increasing: pick(|x| x.rise_up),
+            rise_time_90_s_angle_decreasing: pick(|x| x.rise_down),
+            steady_state_error_deg: pick(|x| x.steady.map(f64::to_degrees)),
+            steps_not_reached: sh.map_or(0, |x| x.missed) + el.map_or(0, |x| x.missed),
         }
     });
     RunMetrics {

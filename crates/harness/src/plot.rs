@@ -91,12 +91,13 @@ fn panel<DB: DrawingBackend>(
                 .draw_series(LineSeries::new(pts, style))
                 .map_err(|e| e.to_string())?
         };
-        let c = l.color;
+        let (c, gap) = (l.color, if l.dashed { 6 } else { 0 });
+        // Two segments: with a gap for a dashed line, joined for a solid one.
         series.label(l.label).legend(move |(x, y)| {
-            PathElement::new(
-                vec![(x, y), (x + 20, y)],
-                ShapeStyle::from(&c).stroke_width(2),
-            )
+            let style = ShapeStyle::from(&c).stroke_width(2);
+            EmptyElement::at((x, y))
+                + PathElement::new(vec![(0, 0), (10 - gap / 2, 0)], style)
+                + PathElement::new(vec![(10 + gap / 2, 0), (20, 0)], style)
         });
     }
     chart

@@ -282,14 +282,17 @@ pub fn report_md(c: &Campaign, s: &Summary) -> String {
         for (j, joint) in ["shoulder", "elbow"].iter().enumerate() {
             let pick = |x: &Joints<Option<f64>>| if j == 0 { x.shoulder } else { x.elbow };
             let p = FPVC_SQUARE_PAPER[j];
-            let paper = if label.starts_with("FPVC") {
-                if j == 0 {
-                    format!("extend {} s / retract {} s, {} deg", p.0, p.1, p.2)
-                } else {
-                    format!("extend {} s / retract {} s, {} deg", p.0, p.1, p.2)
-                }
-            } else {
-                "steady errors < 0.1 deg".into()
+            // Paper: shoulder extend = angle up; elbow extend = angle down.
+            let paper = match (label.starts_with("FPVC"), j) {
+                (true, 0) => format!(
+                    "up (extend) {} s / down (retract) {} s, {} deg",
+                    p.0, p.1, p.2
+                ),
+                (true, _) => format!(
+                    "up (retract) {} s / down (extend) {} s, {} deg",
+                    p.1, p.0, p.2
+                ),
+                (false, _) => "steady errors < 0.1 deg".into(),
             };
             let _ = writeln!(
                 w,

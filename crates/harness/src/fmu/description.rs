@@ -113,32 +113,50 @@ impl ModelDescription {
         self.variables.iter().filter(move |v| v.causality == c)
     }
 
-    /// Names sharing the last segment of `name` (e.g. `angle` of `sholder.angle`), or else
-    /// its first segment: enough to catch a typo in a structured name.
+    /// The names nearest to `name` (edit distance up to a third of its length), else those
+    /// sharing its first segment: enough to catch a typo in a structured name.
     fn suggest(&self, name: &str) -> String {
-        let last = name.rsplit('.').next().unwrap_or(name);
-        let first = name.split('.').next().unwrap_or(name);
-        let mut near: Vec<&str> = self
+        let limit = (name.len() / 3).max(1);
+        let mut near: Vec<(usize, &str)> = self
             .variables
             .iter()
-            .map(|v| v.name.as_str())
-            .filter(|n| n.rsplit('.').next() == Some(last))
+            .map(|v| (edit_distance(name, &v.name), v.name.as_str()))
+            .filter(|(d, _)| *d <= limit)
             .collect();
-        if near.is_empty() {
-            near = self
+        near.sort();
+        let mut names: Vec<&str> = near.into_iter().map(|(_, n)| n).collect();
+        if names.is_empty() {
+            let first = name.split('.').next().unwrap_or(name);
+            names = self
                 .variables
                 .iter()
                 .map(|v| v.name.as_str())
                 .filter(|n| n.split('.').next() == Some(first))
                 .collect();
         }
-        near.truncate(8);
-        if near.is_empty() {
+        names.truncate(8);
+        if names.is_empty() {
             String::new()
         } else {
-            format!(" (did you mean one of: {}?)", near.join(", "))
+            format!(" (did you mean {}?)", names.join(", "))
         }
     }
+}
+
+/// Levenshtein distance, by characters.
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut prev = row[0];
+        row[0] = i + 1;
+        for (j, cb) in b.iter().enumerate() {
+            let cur = row[j + 1];
+            row[j + 1] = (prev + (ca != *cb) as usize).min(row[j] + 1).min(cur + 1);
+            prev = cur;
+        }
+    }
+    row[b.len()]
 }
 
 #[derive(Deserialize)]
