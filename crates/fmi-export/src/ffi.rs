@@ -1,6 +1,13 @@
 //! The 34 FMI 2.0 functions, generic over the model. `export_fmu!` wraps each in a
 //! `#[no_mangle] extern "C"` function; everything here checks its pointers, follows the
 //! state machine, reports errors through the logger and never lets a panic escape.
+//!
+//! # Safety
+//! Every `unsafe fn` here is an FMI 2.0 entry point: the caller (an FMI master) must pass
+//! what the standard requires: `c` a component returned by `instantiate` of this FMU and not
+//! yet freed (NULL is refused), array pointers valid for the given lengths (NULL is refused
+//! when the length is not 0), strings NUL-terminated.
+#![allow(clippy::missing_safety_doc)] // said once above, for all of them
 
 use crate::fmu_state::{self, Snapshot};
 use crate::instance::{model_guid, FmuState, Instance, INSTANCE_MAGIC, STATE_MAGIC};
@@ -31,7 +38,7 @@ fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
 
 /// The instance behind `c`, if `c` looks like a live instance of this FMU.
 unsafe fn instance<'a, M: CoSimModel>(c: fmi2Component) -> Option<&'a mut Instance<M>> {
-    if c.is_null() || (c as usize) % std::mem::align_of::<Instance<M>>() != 0 {
+    if c.is_null() || !(c as usize).is_multiple_of(std::mem::align_of::<Instance<M>>()) {
         return None;
     }
     let inst = &mut *(c as *mut Instance<M>);
