@@ -254,6 +254,7 @@ fn test(python_only: bool) -> Result<()> {
             .env("VPVC_FMU_DIR", target_dir().join("fmu"));
         run(&mut t)?;
     }
+    let harness_dir = harness_reference_runs()?;
     let python = python_env()?;
     // The Python suite runs `fmpy validate` on each FMU, then drives them through FMU2Slave.
     eprintln!(
@@ -266,7 +267,49 @@ fn test(python_only: bool) -> Result<()> {
     run(Command::new(&python)
         .args(["-m", "pytest", "-q", "tests/python"])
         .current_dir(root())
-        .env("VPVC_FMU_DIR", target_dir().join("fmu")))
+        .env("VPVC_FMU_DIR", target_dir().join("fmu"))
+        .env("VPVC_HARNESS_DIR", harness_dir))
+}
+
+/// The harness's runs of the scenarios that the fmpy master reproduces: each one's TOML
+/// (as the harness defines it), its CSV at every step and its metrics.
+fn harness_reference_runs() -> Result<PathBuf> {
+    const SCENARIOS: &[&str] = &["sine-1-vpvc", "sine-1-fpvc"];
+    let out = target_dir().join("harness-check");
+    let _ = fs::remove_dir_all(&out);
+    fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let fmu_dir = target_dir().join("fmu");
+    let mut c = cargo_with_clang()?;
+    c.args(["run", "--quiet", "--release", "-p", "harness", "--", "run"])
+        .args(SCENARIOS);
+    c.arg("--fmu-dir")
+        .arg(&fmu_dir)
+        .arg("--out")
+        .arg(&out)
+        .args(["--csv-every", "1", "--quiet"]);
+    run(&mut c)?;
+    for name in SCENARIOS {
+        let mut c = cargo_with_clang()?;
+        c.args([
+            "run",
+            "--quiet",
+            "--release",
+            "-p",
+            "harness",
+            "--",
+            "show",
+            name,
+        ]);
+        let o = c.output().map_err(|e| e.to_string())?;
+        if !o.status.success() {
+            return Err(format!(
+                "harness show {name} failed: {}",
+                String::from_utf8_lossy(&o.stderr)
+            ));
+        }
+        fs::write(out.join(format!("{name}.toml")), o.stdout).map_err(|e| e.to_string())?;
+    }
+    Ok(out)
 }
 
 fn paper(out: &Path, jobs: Option<usize>) -> Result<()> {
