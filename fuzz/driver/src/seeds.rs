@@ -1,0 +1,99 @@
+//! Seed corpora of the state targets: real serialized FMU states at several points of a run.
+//!
+//! Every Real input follows a sine inside its declared range, so that the states hold a
+//! moving model, not only start values. Each state is written in the three modes of
+//! [`crate::state_bytes`].
+
+use crate::api::{checked, succeeded};
+use crate::calls::Master;
+use crate::{f, Api};
+use fmi_export::model_description::{Causality, Kind};
+use fmi_export::sys::*;
+use fmi_export::CoSimModel;
+use std::ffi::c_char;
+use std::path::Path;
+use std::ptr::null_mut;
+
+const H: f64 = 1e-3;
+
+unsafe fn serialized(api: &Api, c: fmi2Component) -> Vec<u8> {
+    let mut s: fmi2FMUstate = null_mut();
+    assert!(succeeded(checked("get", f!(api, get_fmu_state)(c, &mut s))));
+    let mut n = 0usize;
+    checked("size", f!(api, serialized_fmu_state_size)(c, s, &mut n));
+    let mut b = vec![0u8; n];
+    checked(
+        "serialize",
+        f!(api, serialize_fmu_state)(c, s, b.as_mut_ptr() as *mut c_char, n),
+    );
+    checked("free", f!(api, free_fmu_state)(c, &mut s));
+    b
+}
+
+/// Sets every Real input to a sine of `t` inside its range.
+unsafe fn drive<M: CoSimModel>(api: &Api, c: fmi2Component, t: f64) {
+    for (k, v) in M::variables().iter().enumerate() {
+        if let (Causality::Input, Kind::Real(r)) = (v.causality, &v.kind) {
+            let (lo, hi) = (r.min.unwrap_or(-1.0), r.max.unwrap_or(1.0));
+            let x = 0.5 * (lo + hi) + 0.4 * (hi - lo) * (2.0 * (k as f64 + 1.0) * t).sin();
+            let vr = k as u32;
+            checked("set input", f!(api, set_real)(c, &vr, 1, &x));
+        }
+    }
+}
+
+/// The states: (label, serialized bytes).
+pub fn states<M: CoSimModel>(api: &Api) -> Vec<(String, Vec<u8>)> {
+    let mut out = Vec::new();
+    let mut m = Master::<M>::new(api);
+    unsafe {
+        let c = m.start(0).expect("instantiate");
+        out.push(("t0".to_string(), serialized(api, c)));
+        let mut t = 0.0;
+        for stop in [10, 200, 1000] {
+            while t < stop as f64 * H - 1e-12 {
+                drive::<M>(api, c, t);
+                assert!(succeeded(checked("step", f!(api, do_step)(c, t, H, 1))));
+                t += H;
+            }
+            out.push((format!("t{stop}ms"), serialized(api, c)));
+        }
+        checked("terminate", f!(api, terminate)(c));
+        out.push(("terminated".to_string(), serialized(api, c)));
+        checked("reset", f!(api, reset)(c));
+        out.push(("instantiated".to_string(), serialized(api, c)));
+    }
+    out
+}
+
+/// Writes the seed files into `dir`.
+pub fn write<M: CoSimModel>(api: &Api, dir: &Path) -> std::io::Result<()> {
+    std::fs::create_dir_all(dir)?;
+    let hlen = crate::state_bytes::header(fmi_export::instance::model_guid::<M>(), 0).len();
+    for (label, blob) in states::<M>(api) {
+        let payload = &blob[hlen..blob.len() - 4];
+        for (mode, name, body) in [
+            (0u8, "raw", &blob[..]),
+            (1, "crc", &blob[..]),
+            (2, "payload", payload),
+        ] {
+            let mut b = vec![mode];
+            b.extend_from_slice(body);
+            std::fs::write(dir.join(format!("{label}-{name}")), b)?;
+        }
+    }
+    Ok(())
+}
+
+/// `main` of a seed writer: `seeds-<model> OUT_DIR`.
+pub fn main<M: CoSimModel>(api: &Api) {
+    crate::logger::abort_on_panic();
+    let Some(dir) = std::env::args_os().nth(1) else {
+        eprintln!("usage: seeds OUT_DIR");
+        std::process::exit(2);
+    };
+    if let Err(e) = write::<M>(api, Path::new(&dir)) {
+        eprintln!("seeds: {e}");
+        std::process::exit(1);
+    }
+}

@@ -1,0 +1,8 @@
+//! fmi2DeSerializeFMUstate of the arm_controller FMU on arbitrary (optionally fixed-up) bytes.
+#![no_main]
+
+fmi_fuzz_driver::fuzz_fmu!(controller::Controller);
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| {
+    fmi_fuzz_driver::state_bytes::run::<controller::Controller>(&api(), data);
+});
