@@ -1,7 +1,7 @@
 //! The VPVC/FPVC controller of the two-axis hydraulic arm, as a co-simulation model.
 //!
-//! Ding, Plummer, Pedersen et al., "Load-prediction-based variable supply pressure ...
-//! VPVC" (shared/paper). VPVC: the supply pressure and every valve opening are predicted
+//! The paper on load-prediction-based variable supply pressure valve control (VPVC),
+//! shared/paper/vpvc-paper.txt. VPVC: the supply pressure and every valve opening are predicted
 //! from the demanded motion (eqs 6-19, with the load of eqs 24-26), then corrected by PI
 //! valve feedback and P motor feedback (eqs 21-22). FPVC: PI valve feedback at a fixed supply
 //! (eq 23). One module per concept; [`Controller`] in [`model`] ties them together and
