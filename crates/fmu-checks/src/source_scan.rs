@@ -97,7 +97,7 @@ pub fn blank_comments_and_literals(src: &str) -> String {
                 i += 1;
                 continue;
             }
-            out.extend(std::iter::repeat_n(' ', j - i));
+            out.push_str(&" ".repeat(j - i));
             out.push('"');
             j += 1;
             while j < c.len() {
@@ -108,7 +108,7 @@ pub fn blank_comments_and_literals(src: &str) -> String {
                 j += 1;
             }
             out.push('"');
-            out.extend(std::iter::repeat_n(' ', hashes));
+            out.push_str(&" ".repeat(hashes));
             i = j + 1 + hashes;
         } else if c[i] == '"' {
             out.push('"');
@@ -135,7 +135,7 @@ pub fn blank_comments_and_literals(src: &str) -> String {
             match close {
                 Some(j) => {
                     out.push('\'');
-                    out.extend(std::iter::repeat_n(' ', j - i - 1));
+                    out.push_str(&" ".repeat(j - i - 1));
                     out.push('\'');
                     i = j + 1;
                 }

@@ -1,8 +1,9 @@
 //! Long closed-loop runs of the Table-2 sine tests: bounded, no NaN, no drift, flat memory.
 //!
-//! `quick_*` (CI): test 1 under VPVC for 2 s start-up + 6 windows of 10 s (62 s simulated).
-//! `one_hour_*` (`cargo test --release -p fmu-checks -- --ignored`): test 1 under FPVC and
-//! VPVC for 2 s + 6 windows of 10 min (3602 s simulated each).
+//! `quick_*` (CI): test 1 under VPVC and test 6 (the fastest, widest) under FPVC, each for
+//! 2 s start-up + 6 windows of 10 s (62 s simulated).
+//! `one_hour_*` (`cargo test --release -p fmu-checks -- --ignored`): each of the six tests
+//! under FPVC and under VPVC for 2 s + 6 windows of 10 min (3602 s simulated each).
 //!
 //! The joint frequencies of every Table-2 test share a 10 s period, so a window of 10 s or
 //! 10 min holds whole cycles and its mean power is the same for a periodic steady state: any
@@ -12,7 +13,7 @@
 //! - supply pressure within [-1 bar, relief cracking pressure + 2 bar];
 //! - |energy.balance_residual| <= 1e-3 * pump.energy at every point after start-up;
 //! - each window's mean hydraulic, pump and electrical power within 1 % of the mean of all
-//!   windows; each window's largest tracking error within 0.1 deg of the first window's;
+//!   windows; each window's largest tracking error at most 0.1 deg above the first window's;
 //! - RSS at the end of the last window at most 1 MiB above that at the end of the first.
 //!
 //! The runs share the process's RSS, so they take a lock and run one at a time.
@@ -62,8 +63,7 @@ fn check(r: &LongRun, relief: &f64, windows: usize) {
     let first = r.windows[0];
     for w in &r.windows {
         let at = format!("{} window {}-{} s", r.scenario, w.start, w.end);
-        for j in 0..2 {
-            let (lo, hi) = ranges[j];
+        for (j, &(lo, hi)) in ranges.iter().enumerate() {
             assert!(
                 w.angle_min[j] >= lo && w.angle_max[j] <= hi,
                 "{at}: joint {j} swept {:.2}..{:.2} deg, outside the stroke's {:.2}..{:.2}",
@@ -125,13 +125,31 @@ fn quick_sine_1_vpvc_62_s_is_bounded_and_steady() {
 }
 
 #[test]
-#[ignore = "one hour simulated: cargo test --release -p fmu-checks -- --ignored"]
-fn one_hour_sine_1_fpvc_is_bounded_and_steady() {
-    run_and_check(1, Mode::Fpvc, 600.0, 6);
+fn quick_sine_6_fpvc_62_s_is_bounded_and_steady() {
+    run_and_check(6, Mode::Fpvc, 10.0, 6);
 }
 
-#[test]
-#[ignore = "one hour simulated: cargo test --release -p fmu-checks -- --ignored"]
-fn one_hour_sine_1_vpvc_is_bounded_and_steady() {
-    run_and_check(1, Mode::Vpvc, 600.0, 6);
+macro_rules! one_hour {
+    ($($name:ident: $test:expr, $mode:expr;)*) => {$(
+        #[test]
+        #[ignore = "one hour simulated: cargo test --release -p fmu-checks -- --ignored"]
+        fn $name() {
+            run_and_check($test, $mode, 600.0, 6);
+        }
+    )*};
+}
+
+one_hour! {
+    one_hour_sine_1_fpvc: 1, Mode::Fpvc;
+    one_hour_sine_1_vpvc: 1, Mode::Vpvc;
+    one_hour_sine_2_fpvc: 2, Mode::Fpvc;
+    one_hour_sine_2_vpvc: 2, Mode::Vpvc;
+    one_hour_sine_3_fpvc: 3, Mode::Fpvc;
+    one_hour_sine_3_vpvc: 3, Mode::Vpvc;
+    one_hour_sine_4_fpvc: 4, Mode::Fpvc;
+    one_hour_sine_4_vpvc: 4, Mode::Vpvc;
+    one_hour_sine_5_fpvc: 5, Mode::Fpvc;
+    one_hour_sine_5_vpvc: 5, Mode::Vpvc;
+    one_hour_sine_6_fpvc: 6, Mode::Fpvc;
+    one_hour_sine_6_vpvc: 6, Mode::Vpvc;
 }

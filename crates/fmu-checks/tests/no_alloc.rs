@@ -1,0 +1,376 @@
+//! After initialisation, fmi2DoStep, fmi2SetReal, fmi2GetReal (and the Integer/Boolean
+//! getters) allocate nothing: both models driven closed loop through the export layer's
+//! generic C functions (`fmi_export::ffi::*::<M>`, what the FMU binaries export), counted by
+//! a global allocator. Logging of calls is off (loggingOn = fmi2False); turning it on must
+//! make the counter move, which shows the counter sees the layer's allocations.
+
+use controller::Controller;
+use fmi_export::ffi;
+use fmi_export::instance::model_guid;
+use fmi_export::model_description::Kind;
+use fmi_export::sys::*;
+use fmi_export::CoSimModel;
+use harness::cosim::effective_parameters;
+use harness::paper;
+use harness::scenario::{Mode, Scenario};
+use plant::Plant;
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::ffi::{c_char, c_void, CString};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// Counts this thread's allocations (tests run in parallel threads).
+struct Counting;
+
+thread_local! {
+    static ALLOCS: Cell<(u64, u64)> = const { Cell::new((0, 0)) };
+}
+
+fn count(bytes: usize) {
+    let _ = ALLOCS.try_with(|c| {
+        let (n, b) = c.get();
+        c.set((n + 1, b + bytes as u64));
+    });
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        count(layout.size());
+        System.alloc(layout)
+    }
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        count(layout.size());
+        System.alloc_zeroed(layout)
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        count(new_size);
+        System.realloc(ptr, layout, new_size)
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        System.dealloc(ptr, layout)
+    }
+}
+
+#[global_allocator]
+static A: Counting = Counting;
+
+/// (allocations, bytes) on this thread so far.
+fn allocations() -> (u64, u64) {
+    ALLOCS.with(|c| c.get())
+}
+
+// The layer calls the logger as printf("%s", message); on x86_64 SysV a callee declared with
+// the one vararg as a sixth pointer argument reads it correctly (as in fmi-export's tests).
+/// Counts the messages into the `AtomicUsize` the environment points at (one per test).
+unsafe extern "C" fn logger(
+    env: *mut c_void,
+    _name: *const c_char,
+    _status: fmi2Status,
+    _category: *const c_char,
+    _fmt: *const c_char,
+    _msg: *const c_char,
+) {
+    (*(env as *const AtomicUsize)).fetch_add(1, Ordering::SeqCst);
+}
+
+fn callbacks(messages: &AtomicUsize) -> fmi2CallbackFunctions {
+    fmi2CallbackFunctions {
+        // SAFETY: see `logger`.
+        logger: Some(unsafe {
+            std::mem::transmute::<
+                *const (),
+                unsafe extern "C" fn(
+                    *mut c_void,
+                    *const c_char,
+                    u32,
+                    *const c_char,
+                    *const c_char,
+                    ...
+                ),
+            >(logger as *const ())
+        }),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: messages as *const AtomicUsize as *mut c_void,
+    }
+}
+
+const OK: fmi2Status = fmi2Status_fmi2OK;
+
+fn vr<M: CoSimModel>(name: &str) -> u32 {
+    M::variables()
+        .iter()
+        .position(|v| v.name == name)
+        .unwrap_or_else(|| panic!("no variable {name}")) as u32
+}
+
+/// Value references of `M`'s outputs of one kind, and of its Real inputs.
+fn outputs<M: CoSimModel>(want: fn(&Kind<M>) -> bool) -> Vec<u32> {
+    use fmi_export::model_description::Causality;
+    (0..M::variables().len() as u32)
+        .filter(|&r| {
+            let v = &M::variables()[r as usize];
+            v.causality == Causality::Output && want(&v.kind)
+        })
+        .collect()
+}
+
+/// One instance of `M`, instantiated with logging off and its parameters set.
+unsafe fn instantiate<M: CoSimModel>(
+    name: &str,
+    cb: &fmi2CallbackFunctions,
+    params: &[(String, f64)],
+) -> fmi2Component {
+    let n = CString::new(name).unwrap();
+    let g = CString::new(model_guid::<M>()).unwrap();
+    let c = ffi::instantiate::<M>(
+        n.as_ptr(),
+        fmi2Type_fmi2CoSimulation,
+        g.as_ptr(),
+        std::ptr::null(),
+        cb,
+        0,
+        0, // loggingOn = fmi2False
+    );
+    assert!(!c.is_null(), "{name}: fmi2Instantiate");
+    for (k, v) in params {
+        let r = vr::<M>(k);
+        let status = match &M::variables()[r as usize].kind {
+            Kind::Real(_) => ffi::set_real::<M>(c, &r, 1, v),
+            Kind::Integer(_) => ffi::set_integer::<M>(c, &r, 1, &(*v as i32)),
+            Kind::Boolean(_) => ffi::set_boolean::<M>(c, &r, 1, &((*v != 0.0) as i32)),
+        };
+        assert_eq!(status, OK, "{name}: setting {k} = {v}");
+    }
+    assert_eq!(ffi::setup_experiment::<M>(c, 0, 0.0, 0.0, 0, 0.0), OK);
+    assert_eq!(ffi::enter_initialization_mode::<M>(c), OK);
+    c
+}
+
+/// Closed loop of both models, the harness's order, in one thread.
+struct Loop {
+    ctrl: fmi2Component,
+    plant: fmi2Component,
+    scenario: Scenario,
+    plant_real: Vec<u32>,
+    plant_real_val: Vec<f64>,
+    plant_bool: Vec<u32>,
+    plant_bool_val: Vec<fmi2Boolean>,
+    ctrl_real: Vec<u32>,
+    ctrl_real_val: Vec<f64>,
+    ctrl_int: Vec<u32>,
+    ctrl_int_val: Vec<fmi2Integer>,
+    /// Controller inputs: angle demands, then measured angles.
+    ctrl_in: [u32; 4],
+    ctrl_in_val: [f64; 4],
+    /// Where the measured angles are among the plant's Real outputs.
+    angle_at: [usize; 2],
+    plant_in: [u32; 3],
+    plant_in_val: [f64; 3],
+    /// Where the plant's inputs are among the controller's Real outputs.
+    command_at: [usize; 3],
+    t: f64,
+}
+
+const H: f64 = 1e-3;
+
+impl Loop {
+    unsafe fn new(s: Scenario, cb: &fmi2CallbackFunctions) -> Loop {
+        let (cp, pp) = effective_parameters(&s);
+        let ctrl = instantiate::<Controller>(&format!("{}-controller", s.name), cb, &cp);
+        let plant = instantiate::<Plant>(&format!("{}-plant", s.name), cb, &pp);
+        let plant_real = outputs::<Plant>(|k| matches!(k, Kind::Real(_)));
+        let ctrl_real = outputs::<Controller>(|k| matches!(k, Kind::Real(_)));
+        let pos = |list: &[u32], r: u32| list.iter().position(|&x| x == r).unwrap();
+        let joints = ["shoulder", "elbow"];
+        let angle_at = joints.map(|j| pos(&plant_real, vr::<Plant>(&format!("{j}.angle"))));
+        let plant_in_names = [
+            "shoulder.valve_command",
+            "elbow.valve_command",
+            "motor.speed_command",
+        ];
+        let command_at = plant_in_names.map(|n| pos(&ctrl_real, vr::<Controller>(n)));
+        let plant_bool = outputs::<Plant>(|k| matches!(k, Kind::Boolean(_)));
+        let ctrl_int = outputs::<Controller>(|k| matches!(k, Kind::Integer(_)));
+        let mut l = Loop {
+            ctrl,
+            plant,
+            plant_real_val: vec![0.0; plant_real.len()],
+            plant_real,
+            plant_bool_val: vec![0; plant_bool.len()],
+            plant_bool,
+            ctrl_real_val: vec![0.0; ctrl_real.len()],
+            ctrl_real,
+            ctrl_int_val: vec![0; ctrl_int.len()],
+            ctrl_int,
+            ctrl_in: [
+                vr::<Controller>("shoulder.angle_demand"),
+                vr::<Controller>("elbow.angle_demand"),
+                vr::<Controller>("shoulder.angle"),
+                vr::<Controller>("elbow.angle"),
+            ],
+            ctrl_in_val: [0.0; 4],
+            angle_at,
+            plant_in: plant_in_names.map(vr::<Plant>),
+            plant_in_val: [0.0; 3],
+            command_at,
+            scenario: s,
+            t: 0.0,
+        };
+        assert_eq!(ffi::exit_initialization_mode::<Plant>(l.plant), OK);
+        l.get_plant();
+        l.set_controller();
+        assert_eq!(ffi::exit_initialization_mode::<Controller>(l.ctrl), OK);
+        l.exchange();
+        l
+    }
+
+    unsafe fn get_plant(&mut self) {
+        let (r, v) = (&self.plant_real, &mut self.plant_real_val);
+        assert_eq!(
+            ffi::get_real::<Plant>(self.plant, r.as_ptr(), r.len(), v.as_mut_ptr()),
+            OK
+        );
+        let (r, v) = (&self.plant_bool, &mut self.plant_bool_val);
+        assert_eq!(
+            ffi::get_boolean::<Plant>(self.plant, r.as_ptr(), r.len(), v.as_mut_ptr()),
+            OK
+        );
+    }
+
+    unsafe fn set_controller(&mut self) {
+        let d = &self.scenario.demands;
+        self.ctrl_in_val = [
+            d.shoulder.angle(self.t),
+            d.elbow.angle(self.t),
+            self.plant_real_val[self.angle_at[0]],
+            self.plant_real_val[self.angle_at[1]],
+        ];
+        let (r, v) = (&self.ctrl_in, &self.ctrl_in_val);
+        assert_eq!(
+            ffi::set_real::<Controller>(self.ctrl, r.as_ptr(), 4, v.as_ptr()),
+            OK
+        );
+    }
+
+    unsafe fn exchange(&mut self) {
+        self.get_plant();
+        self.set_controller();
+        let (r, v) = (&self.ctrl_real, &mut self.ctrl_real_val);
+        assert_eq!(
+            ffi::get_real::<Controller>(self.ctrl, r.as_ptr(), r.len(), v.as_mut_ptr()),
+            OK
+        );
+        let (r, v) = (&self.ctrl_int, &mut self.ctrl_int_val);
+        assert_eq!(
+            ffi::get_integer::<Controller>(self.ctrl, r.as_ptr(), r.len(), v.as_mut_ptr()),
+            OK
+        );
+        for (k, &at) in self.command_at.iter().enumerate() {
+            self.plant_in_val[k] = self.ctrl_real_val[at];
+        }
+        let (r, v) = (&self.plant_in, &self.plant_in_val);
+        assert_eq!(
+            ffi::set_real::<Plant>(self.plant, r.as_ptr(), 3, v.as_ptr()),
+            OK
+        );
+    }
+
+    unsafe fn step(&mut self) {
+        assert_eq!(
+            ffi::do_step::<Controller>(self.ctrl, self.t, H, 1),
+            OK,
+            "controller at {}",
+            self.t
+        );
+        assert_eq!(
+            ffi::do_step::<Plant>(self.plant, self.t, H, 1),
+            OK,
+            "plant at {}",
+            self.t
+        );
+        self.t += H;
+        self.exchange();
+    }
+
+    /// Largest |demand - angle| now, rad.
+    fn error(&self) -> f64 {
+        (0..2)
+            .map(|j| (self.ctrl_in_val[j] - self.ctrl_in_val[2 + j]).abs())
+            .fold(0.0, f64::max)
+    }
+}
+
+impl Drop for Loop {
+    fn drop(&mut self) {
+        unsafe {
+            ffi::terminate::<Controller>(self.ctrl);
+            ffi::terminate::<Plant>(self.plant);
+            ffi::free_instance::<Controller>(self.ctrl);
+            ffi::free_instance::<Plant>(self.plant);
+        }
+    }
+}
+
+const STEPS: usize = 5000;
+
+fn check_mode(mode: Mode) {
+    let messages = Box::new(AtomicUsize::new(0));
+    let cb = Box::new(callbacks(&messages));
+    let mut s = paper::sine_test(3, mode);
+    s.duration = STEPS as f64 * H;
+    unsafe {
+        let mut l = Loop::new(s, &cb);
+        let logged = messages.load(Ordering::SeqCst);
+        let before = allocations();
+        let mut worst = 0.0f64;
+        for _ in 0..STEPS {
+            l.step();
+            worst = worst.max(l.error());
+        }
+        let (n, bytes) = allocations();
+        let (n, bytes) = (n - before.0, bytes - before.1);
+        assert_eq!(
+            (n, bytes),
+            (0, 0),
+            "{mode:?}: {n} allocations ({bytes} B) in {STEPS} communication steps"
+        );
+        assert_eq!(
+            messages.load(Ordering::SeqCst),
+            logged,
+            "{mode:?}: nothing logged"
+        );
+        // The loop was real: the arm followed the Table-2 sine.
+        assert!(
+            worst < 10f64.to_radians(),
+            "{mode:?}: error {:.1} deg",
+            worst.to_degrees()
+        );
+
+        // Control: with every category on, the same calls log, and allocate.
+        assert_eq!(
+            ffi::set_debug_logging::<Plant>(l.plant, 1, 0, std::ptr::null()),
+            OK
+        );
+        let before = allocations();
+        for _ in 0..10 {
+            l.step();
+        }
+        assert!(
+            allocations().0 > before.0,
+            "{mode:?}: the counter sees the logging"
+        );
+        assert!(messages.load(Ordering::SeqCst) > logged);
+    }
+}
+
+#[test]
+fn closed_loop_fpvc_steps_set_and_get_without_allocating() {
+    check_mode(Mode::Fpvc);
+}
+
+#[test]
+fn closed_loop_vpvc_steps_set_and_get_without_allocating() {
+    check_mode(Mode::Vpvc);
+}
