@@ -37,7 +37,7 @@ const NOMINAL: [f64; N] = [
 ];
 
 /// Smallest internal step; below it a step is accepted whatever its error estimate.
-const H_MIN: f64 = 1e-9;
+pub const H_MIN: f64 = 1e-9;
 
 /// The plant's inputs as set by the master.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -460,6 +460,13 @@ impl fmi_export::CoSimModel for Plant {
         } else if self.initialise().is_err() {
             // parameters not (yet) valid: keep the last outputs; exit_initialization reports it
         }
+    }
+
+    /// A deserialized state must hold only finite numbers and valid parameters, else the
+    /// integrator would step from nonsense (found by fuzzing fmi2DeSerializeFMUstate).
+    fn check_state(&self) -> Result<(), String> {
+        fmi_export::finite::all_finite(self)?;
+        self.params.validate()
     }
 
     fn do_step(&mut self, _t: f64, h: f64) -> Result<(), String> {

@@ -161,6 +161,14 @@ impl Params {
         if self.tolerance > 1e-2 {
             return Err("solver.tolerance must be at most 1e-2".into());
         }
+        // Below the integrator's smallest step the step-size clamp is empty (found by fuzzing).
+        if self.max_step < crate::model::H_MIN {
+            return Err(format!(
+                "solver.max_step must be at least {} s, got {}",
+                crate::model::H_MIN,
+                self.max_step
+            ));
+        }
         Ok(())
     }
 }
