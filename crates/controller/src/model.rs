@@ -364,6 +364,13 @@ impl CoSimModel for Controller {
         }
     }
 
+    /// A deserialized state must hold only finite numbers and valid parameters (found by
+    /// fuzzing fmi2DeSerializeFMUstate: NaN fields stepped into NaN outputs).
+    fn check_state(&self) -> Result<(), String> {
+        fmi_export::finite::all_finite(self)?;
+        self.check_parameters()
+    }
+
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
         let end = t + h;
         let tol = self.tolerance();
