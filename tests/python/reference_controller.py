@@ -142,12 +142,12 @@ def supply_flow(h, v):
     return h.Ap * v if v >= 0 else h.Ar * -v
 
 
-def feedforward(h, arm, filt, ps_rate, floor, rest_speed, w_max):
+def feedforward(h, arm, filt, ps_rate, floor, rest_speed, w_max, margin=0.0):
     """The whole VPVC feed-forward from the filtered demand.
 
     filt: [(q, qd, qdd) shoulder, (q, qd, qdd) elbow]. Returns a dict of what the FMU reports.
     Decisions (the controller's documentation): an axis with |v| <= rest_speed is at rest, asks
-    max(PSO_ext(0), PSO_ret(0)) and gets opening 0; PS = max(floor, max_i PS_i); the first of
+    max(PSO_ext(0), PSO_ret(0)) and gets opening 0; PS = max(floor, max_i PS_i + margin); the first of
     equal requirements is the master; master_actuator 0 when every axis rests.
     """
     mounts = [SHOULDER, ELBOW]
@@ -169,7 +169,7 @@ def feedforward(h, arm, filt, ps_rate, floor, rest_speed, w_max):
         else:
             req.append(max(o[i], c[i]))
     j = 0 if req[0] >= req[1] else 1
-    PS = max(floor, req[j])
+    PS = max(floor, req[j] + margin)
     x = []
     for i in range(2):
         if rest[i]:
@@ -191,3 +191,14 @@ def feedforward(h, arm, filt, ps_rate, floor, rest_speed, w_max):
         leakage=leak,
         motor_speed=w,
     )
+
+
+def supply_pressure_rate(ps, ps_prev, rate_prev, ts, tau):
+    """dPS/dt of (19): the backward difference (PS_k - PS_k-1) / Ts through a first-order
+    low-pass of time constant tau, exact for the difference held over a sample:
+    r_k = a r_k-1 + (1 - a) (PS_k - PS_k-1) / Ts, a = exp(-Ts / tau); tau = 0: the difference."""
+    d = (ps - ps_prev) / ts
+    if tau <= 0.0:
+        return d
+    a = math.exp(-ts / tau)
+    return a * rate_prev + (1.0 - a) * d

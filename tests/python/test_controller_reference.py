@@ -60,12 +60,15 @@ def models(p):
     return arm, hyd
 
 
-# Parameter sets: defaults, a hand and a high floor, no leakage and a slow filter, a stiff mismatch.
+# Parameter sets: defaults, a hand and a high floor, no leakage and a slow filter, a stiff mismatch
+# with the plain backward difference for dPS/dt and no margin.
 CASES = [
     {},
-    {"model.hand.mass": 1.0, "vpvc.supply_pressure_floor": 20e5},
-    {"model.leakage_coefficient": 0.0, "demand_filter.bandwidth": 3.0, "model.cylinder_damping": 300.0},
-    {"model.upper_arm.mass": 4.0, "model.valve_constant": 6e-8, "vpvc.rest_speed": 1e-3, "vpvc.supply_pressure_floor": 0.0},
+    {"model.hand.mass": 1.0, "vpvc.supply_pressure_floor": 20e5, "vpvc.supply_pressure_margin": 5e5},
+    {"model.leakage_coefficient": 0.0, "demand_filter.bandwidth": 3.0, "model.cylinder_damping": 300.0,
+     "vpvc.supply_pressure_rate_time_constant": 0.05},
+    {"model.upper_arm.mass": 4.0, "model.valve_constant": 6e-8, "vpvc.rest_speed": 1e-3, "vpvc.supply_pressure_floor": 0.0,
+     "vpvc.supply_pressure_rate_time_constant": 0.0, "vpvc.supply_pressure_margin": 0.0},
 ]
 
 
@@ -98,7 +101,8 @@ def test_feedforward_agrees_with_reference(unpacked, case):
     fmu.exitInitializationMode()
     out_vr = [vr[n] for n in OUT]
     t = 0.0
-    ps_prev = None
+    ps_prev = rate_prev = None
+    tau = p["vpvc.supply_pressure_rate_time_constant"]
     checked = moving = 0
     demand = (s0, e0)
     for k in range(1500):
@@ -119,7 +123,7 @@ def test_feedforward_agrees_with_reference(unpacked, case):
              y["elbow.angle_demand_filtered_acceleration"]),
         ]
         r = ref.feedforward(hyd, arm, filt, y["supply_pressure_rate"], p["vpvc.supply_pressure_floor"],
-                            p["vpvc.rest_speed"], p["motor.max_speed"])
+                            p["vpvc.rest_speed"], p["motor.max_speed"], p["vpvc.supply_pressure_margin"])
         where = f"case {case}, sample {k}: {y}"
         for i, j in enumerate(("shoulder", "elbow")):
             assert close(y[f"{j}.velocity_demand"], r["velocity"][i], ABS["velocity"]), where
@@ -131,13 +135,14 @@ def test_feedforward_agrees_with_reference(unpacked, case):
         assert close(y["leakage_flow_prediction"], r["leakage"], ABS["flow"]), where
         assert close(y["motor.speed_feedforward"], r["motor_speed"], ABS["speed"]), where
         assert 0.0 <= y["motor.speed_command"] <= p["motor.max_speed"]
-        # dPS/dt: the backward difference of the reported PS over one sample.
+        # dPS/dt: the low-passed backward difference of the reported PS (reference recursion).
         if ps_prev is not None:
-            rate = (y["supply_pressure_prediction"] - ps_prev) / ts
+            rate = ref.supply_pressure_rate(y["supply_pressure_prediction"], ps_prev, rate_prev, ts, tau)
             assert close(y["supply_pressure_rate"], rate, 1e-9 * abs(ps_prev) / ts + 1e-6), where
         else:
             assert y["supply_pressure_rate"] == 0.0
         ps_prev = y["supply_pressure_prediction"]
+        rate_prev = y["supply_pressure_rate"]
         checked += 1
         moving += master != 0
         fmu.doStep(currentCommunicationPoint=t, communicationStepSize=ts)

@@ -11,8 +11,9 @@
 //!   direction, `max(PSO_ext(0), PSO_ret(0)) = max(F/Ap + Pr/a, -F/Ar + a Pr)`; cavitation
 //!   needs flow, so PSC plays no part at rest. It still counts in the maximum, so a holding
 //!   axis is never starved by a moving one;
-//! - `PS = max(floor, max_i PS_i)`; when the floor lifts PS above the master's own
-//!   requirement, the master too gets eq 17/18 at that PS (its opening is then below 1);
+//! - `PS = max(floor, max_i PS_i + margin)`; when the floor or the margin lifts PS above the
+//!   master's own requirement, the master too gets eq 17/18 at that PS (its opening is then
+//!   below 1, so its valve loop keeps authority over its speed);
 //! - radicands `<= 0` mean the supply cannot drive that speed: the opening saturates at
 //!   `sign(v)`; every opening is clamped to -1..1 (it can exceed 1 only by rounding, since
 //!   PS >= PS_i makes eq 17/18 <= 1 and PSC >= PSO makes eq 13/16 <= 1).
@@ -189,12 +190,14 @@ impl<const N: usize> Prediction<N> {
     }
 }
 
-/// Supply pressure, master and openings (eqs 6-18) for N actuators.
+/// Supply pressure, master and openings (eqs 6-18) for N actuators:
+/// `PS = max(floor, max_i PS_i + margin)`.
 pub fn predict<const N: usize>(
     acts: &[Actuator; N],
     p: &Pressures,
     demands: &[AxisDemand; N],
     floor: f64,
+    margin: f64,
     rest_speed: f64,
 ) -> Prediction<N> {
     let requirements: [Requirement; N] =
@@ -207,7 +210,7 @@ pub fn predict<const N: usize>(
     }
     let mut ps = floor;
     if N > 0 {
-        ps = ps.max(requirements[setter].supply_pressure);
+        ps = ps.max(requirements[setter].supply_pressure + margin);
     }
     let openings: [f64; N] = std::array::from_fn(|i| {
         let (a, d, r) = (&acts[i], &demands[i], &requirements[i]);
@@ -366,7 +369,7 @@ mod tests {
         // Axis 1 retracts slowly with -100 N: PSO = 9 * 0.25e4 + 1e6 + 2e5 = 1.2225e6,
         // PSC = 2.25e5 - 100/8e-4 - 2.5e4 = 7.5e4. Axis 0 is the master, fully open.
         let d = [demand(0.1, 1000.0), demand(-0.05, -100.0)];
-        let r = predict(&[A, A], &P, &d, 5e5, 1e-4);
+        let r = predict(&[A, A], &P, &d, 5e5, 0.0, 1e-4);
         assert!(close(r.supply_pressure, 5.095e6, 1e-12));
         assert_eq!(r.pressure_setter, 0);
         assert_eq!(r.master(), Some(0));
@@ -378,7 +381,7 @@ mod tests {
 
         // Over-running extension on axis 1 (F = -500 N): PSC = 2.14e7 wins; eq 13 opening.
         let d = [demand(0.1, 1000.0), demand(0.1, -500.0)];
-        let r = predict(&[A, A], &P, &d, 5e5, 1e-4);
+        let r = predict(&[A, A], &P, &d, 5e5, 0.0, 1e-4);
         assert_eq!(r.master(), Some(1));
         assert!(close(r.supply_pressure, 2.14e7, 1e-12));
         assert!(close(r.openings[1], 0.0434372, 1e-5));
@@ -387,7 +390,7 @@ mod tests {
 
         // Equal requirements: the first axis is the master.
         let d = [demand(0.1, 1000.0), demand(0.1, 1000.0)];
-        assert_eq!(predict(&[A, A], &P, &d, 0.0, 1e-4).master(), Some(0));
+        assert_eq!(predict(&[A, A], &P, &d, 0.0, 0.0, 1e-4).master(), Some(0));
     }
 
     #[test]
@@ -396,7 +399,7 @@ mod tests {
         // Axis 0, F = 1000: max(1000/2e-4 + 5e4, -1e7 + 2e5) = 5.05e6.
         // Axis 1, F = -300: max(-1.5e6 + 5e4, 3e6 + 2e5) = 3.2e6.
         let d = [demand(0.0, 1000.0), demand(5e-5, -300.0)];
-        let r = predict(&[A, A], &P, &d, 5e5, 1e-4);
+        let r = predict(&[A, A], &P, &d, 5e5, 0.0, 1e-4);
         assert_eq!(r.master(), None);
         assert_eq!(r.openings, [0.0, 0.0]);
         assert!(close(r.supply_pressure, 5.05e6, 1e-12));
@@ -404,7 +407,7 @@ mod tests {
         // A holding axis keeps PS up while the other moves lightly: the mover is the master
         // by name but gets eq 17 at PS (< 1); here the holder sets PS and is reported.
         let d = [demand(0.0, 1000.0), demand(0.01, 10.0)];
-        let r = predict(&[A, A], &P, &d, 5e5, 1e-4);
+        let r = predict(&[A, A], &P, &d, 5e5, 0.0, 1e-4);
         assert_eq!(r.master(), Some(0));
         assert_eq!(r.openings[0], 0.0);
         assert!(r.openings[1] > 0.0 && r.openings[1] < 1.0);
@@ -413,7 +416,7 @@ mod tests {
         // PSC = 1.8e6 - 4 * 50/1e-4 - 4e5 < 0, both below the 5 bar floor; axis 1 at rest
         // with F = 0 holds at max(5e4, 2e5) = 2e5 Pa.
         let d = [demand(0.05, 50.0), demand(0.0, 0.0)];
-        let r = predict(&[A, A], &P, &d, 5e5, 1e-4);
+        let r = predict(&[A, A], &P, &d, 5e5, 0.0, 1e-4);
         assert_eq!(r.supply_pressure, 5e5);
         assert_eq!(r.master(), Some(0));
         // (17) at 5e5: 100 - 10 - 50 = 40; 0.05 * 3e-6 / (1e-7 sqrt(40)) = 0.2371708
@@ -450,7 +453,7 @@ mod properties {
             floor in 0.0..100e5f64, rest in 0.0..1e-3f64,
         ) {
             let d = [AxisDemand { v: v0, force: f0 }, AxisDemand { v: v1, force: f1 }];
-            let r = predict(&[A, A], &P, &d, floor, rest);
+            let r = predict(&[A, A], &P, &d, floor, 0.0, rest);
             prop_assert!(r.supply_pressure.is_finite() && r.supply_pressure >= floor);
             for (i, x) in r.openings.iter().enumerate() {
                 prop_assert!(x.is_finite() && (-1.0..=1.0).contains(x));

@@ -15,6 +15,7 @@ pub mod kinematics;
 pub mod load_prediction;
 pub mod model;
 pub mod params;
+pub mod pressure_rate;
 pub mod variables;
 
 pub use model::{Controller, Outputs};

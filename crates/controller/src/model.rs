@@ -5,7 +5,7 @@
 //! next one. [`CoSimModel::calculate_values`] recomputes the outputs of a pending instant
 //! from the inputs just set, without advancing any state; `do_step(t, h)` processes every
 //! instant in `[t, t + h)`: outputs, then states advanced by Ts (filter, integrators, the
-//! supply pressure memory of the dPS/dt estimate). If `t + h` is itself an instant, its
+//! memory of the dPS/dt estimate). If `t + h` is itself an instant, its
 //! outputs are computed (pending); else the last outputs are held.
 
 use crate::demand_filter::{DemandFilter, Discretisation};
@@ -15,6 +15,7 @@ use crate::fpvc;
 use crate::kinematics::JointKinematics;
 use crate::load_prediction::cylinder_forces;
 use crate::params::{Mode, Params, PiGains};
+use crate::pressure_rate::PressureRate;
 use fmi_export::CoSimModel;
 use model_description::{DefaultExperiment, EnumerationType, Kind, ModelInfo, Variable};
 use serde::{Deserialize, Serialize};
@@ -68,8 +69,8 @@ pub struct Controller {
     pub outputs: Outputs,
     filters: [DemandFilter; 2],
     pi: [ValvePi; 2],
-    /// PS at the previous sample (the dPS/dt estimate is the backward difference).
-    previous_supply_pressure: f64,
+    /// The memory of the dPS/dt estimate (PS and the estimate at the previous sample).
+    pressure_rate: PressureRate,
     start_time: f64,
     /// Index k of the next sample instant to process.
     next_sample: u64,
@@ -134,7 +135,7 @@ impl Controller {
             outputs: Outputs::default(),
             filters: [DemandFilter::default(); 2],
             pi: [ValvePi::default(); 2],
-            previous_supply_pressure: 0.0,
+            pressure_rate: PressureRate::default(),
             start_time,
             next_sample: 0,
         };
@@ -157,8 +158,9 @@ impl Controller {
             *f = DemandFilter::at_rest(k.clamp_angle(u));
         }
         self.pi = [ValvePi::default(); 2];
-        self.previous_supply_pressure = 0.0;
-        self.previous_supply_pressure = self.evaluate().outputs.supply_pressure_prediction;
+        self.pressure_rate = PressureRate::default();
+        self.pressure_rate =
+            PressureRate::at_rest(self.evaluate().outputs.supply_pressure_prediction);
         self.outputs = self.evaluate().outputs;
     }
 
@@ -241,10 +243,15 @@ impl Controller {
                     &h.pressures(),
                     &demands,
                     p.supply_pressure_floor,
+                    p.supply_pressure_margin,
                     p.rest_speed,
                 );
                 let ps = pred.supply_pressure;
-                let rate = (ps - self.previous_supply_pressure) / p.sample_period;
+                let rate = self.pressure_rate.estimate(
+                    ps,
+                    p.sample_period,
+                    p.supply_pressure_rate_time_constant,
+                );
                 let leakage = h.leakage_coefficient * ps;
                 let w_ff = feedforward::motor_speed(
                     rate,
@@ -297,7 +304,10 @@ impl Controller {
             self.filters[i].advance(&d, ev.demand[i]);
             self.pi[i].advance(&ev.valves[i], &ev.gains[i], ev.errors[i], ts);
         }
-        self.previous_supply_pressure = ev.outputs.supply_pressure_prediction;
+        self.pressure_rate.advance(
+            ev.outputs.supply_pressure_prediction,
+            ev.outputs.supply_pressure_rate,
+        );
         self.next_sample += 1;
     }
 

@@ -119,8 +119,14 @@ pub struct Params {
     pub fpvc_supply_pressure: f64,
     /// Lowest supply pressure VPVC asks for, Pa.
     pub supply_pressure_floor: f64,
+    /// Added to the master's requirement, Pa: every valve, the master's too, then meters
+    /// (opening below 1), so its PI keeps authority over the speed (0: the paper's method).
+    pub supply_pressure_margin: f64,
     /// Below this demanded cylinder speed an axis counts as at rest, m/s.
     pub rest_speed: f64,
+    /// Time constant of the low-pass on the dPS/dt estimate of eq 19, s (0: the plain
+    /// one-sample backward difference).
+    pub supply_pressure_rate_time_constant: f64,
     /// Motor speed limit, rad/s.
     pub max_motor_speed: f64,
     /// The arm model of the load prediction (hand mass `m3`).
@@ -154,7 +160,9 @@ impl Default for Params {
             fpvc_motor_speed: 1500.0 * PI / 30.0,
             fpvc_supply_pressure: 38e5,
             supply_pressure_floor: 5e5,
+            supply_pressure_margin: 0.0,
             rest_speed: 1e-4,
+            supply_pressure_rate_time_constant: 0.01,
             max_motor_speed: 3000.0 * PI / 30.0,
             arm: ArmParams::default(),
             hydraulics: HydraulicModel::default(),

@@ -271,7 +271,7 @@ pub fn table() -> Vec<V> {
         ),
         output(
             "supply_pressure_rate",
-            "dPS/dt estimate of eq 19: backward difference of the predicted PS over one sample (0 in FPVC)",
+            "dPS/dt estimate of eq 19: backward difference of the predicted PS, low-passed (vpvc.supply_pressure_rate_time_constant; 0 in FPVC)",
             "Pa/s",
             Some("bar/s"),
             |m| m.outputs.supply_pressure_rate,
@@ -459,6 +459,16 @@ pub fn table() -> Vec<V> {
             1e9,
         ),
         param(
+            "vpvc.supply_pressure_margin",
+            "Added to the master's requirement: PS = max(floor, max_i PS_i + margin); every valve then meters (0: the paper's method)",
+            "Pa",
+            Some("bar"),
+            |m| m.params.supply_pressure_margin,
+            |m, x| m.params.supply_pressure_margin = x,
+            0.0,
+            1e9,
+        ),
+        param(
             "vpvc.rest_speed",
             "Demanded cylinder speed at or below which an axis counts as at rest (no flow, no opening)",
             "m/s",
@@ -467,6 +477,16 @@ pub fn table() -> Vec<V> {
             |m, x| m.params.rest_speed = x,
             0.0,
             1.0,
+        ),
+        param(
+            "vpvc.supply_pressure_rate_time_constant",
+            "Time constant of the low-pass on the dPS/dt estimate of eq 19 (0: one-sample backward difference)",
+            "s",
+            Some("ms"),
+            |m| m.params.supply_pressure_rate_time_constant,
+            |m, x| m.params.supply_pressure_rate_time_constant = x,
+            0.0,
+            10.0,
         ),
         param(
             "motor.max_speed",

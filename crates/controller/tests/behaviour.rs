@@ -64,6 +64,7 @@ fn vpvc_chain_matches_the_feedforward_module() {
         &h.pressures(),
         &d,
         c.params.supply_pressure_floor,
+        c.params.supply_pressure_margin,
         c.params.rest_speed,
     );
     assert_eq!(o.supply_pressure_prediction, p.supply_pressure);
@@ -109,12 +110,13 @@ fn vpvc_returns_to_rest_after_a_step() {
     assert!(hold > c.params.supply_pressure_floor);
     run(&mut c, &mut t, 1000);
     // The filter has settled: both axes at rest, no master, valves' feed-forward closed,
-    // the motor feed-forward supplies the leakage only (dPS/dt = 0).
+    // the motor feed-forward supplies the leakage only (dPS/dt = 0, up to the decaying tail
+    // of the low-passed estimate: below 1 Pa/s, 3e-7 rad/s of motor speed).
     assert_eq!(c.outputs.master_actuator, 0);
     assert_eq!(c.outputs.valve_feedforward, [0.0, 0.0]);
-    assert_eq!(c.outputs.supply_pressure_rate, 0.0);
+    assert!(c.outputs.supply_pressure_rate.abs() < 1.0);
     let leak_speed = c.outputs.leakage_flow / c.params.hydraulics.pump_displacement;
-    assert!((c.outputs.motor_speed_feedforward - leak_speed).abs() < 1e-9);
+    assert!((c.outputs.motor_speed_feedforward - leak_speed).abs() < 1e-6);
 }
 
 #[test]
