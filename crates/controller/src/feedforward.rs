@@ -394,6 +394,29 @@ mod tests {
     }
 
     #[test]
+    fn margin_lifts_ps_and_makes_the_master_meter() {
+        // Axis 0 extends against 1000 N: PSO = 5.095e6 Pa (eq6_and_eq9_by_hand). A 2 bar margin
+        // gives PS = 5.295e6 and the master gets eq 17 there: radicand 5.295e6 * 2e-4 - 10 - 1000
+        // = 49, x = 0.1 * 3e-6 / (1e-7 * 7) = 0.4285714 (the velocity term, 45e3 Pa, is small
+        // against the margin, so the valve meters well below full opening).
+        let d = [demand(0.1, 1000.0), demand(-0.05, -100.0)];
+        let r = predict(&[A, A], &P, &d, 5e5, 2e5, 1e-4);
+        assert!(close(r.supply_pressure, 5.295e6, 1e-12));
+        assert_eq!(r.master(), Some(0));
+        assert!(
+            close(r.openings[0], 3e-7 / 7e-7, 1e-12),
+            "{}",
+            r.openings[0]
+        );
+        // The other axis also sees the higher PS: a smaller opening than without the margin.
+        let r0 = predict(&[A, A], &P, &d, 5e5, 0.0, 1e-4);
+        assert!(r.openings[1] < 0.0 && r.openings[1] > r0.openings[1]);
+        // The floor still wins where it is higher than requirement + margin.
+        let r = predict(&[A, A], &P, &d, 6e6, 2e5, 1e-4);
+        assert_eq!(r.supply_pressure, 6e6);
+    }
+
+    #[test]
     fn rest_floor_and_no_motion() {
         // Both at rest: no master, no openings; PS is the larger holding pressure.
         // Axis 0, F = 1000: max(1000/2e-4 + 5e4, -1e7 + 2e5) = 5.05e6.
@@ -450,10 +473,10 @@ mod properties {
         #[test]
         fn openings_within_limits_and_finite(
             v0 in speed(), f0 in force(), v1 in speed(), f1 in force(),
-            floor in 0.0..100e5f64, rest in 0.0..1e-3f64,
+            floor in 0.0..100e5f64, margin in 0.0..10e5f64, rest in 0.0..1e-3f64,
         ) {
             let d = [AxisDemand { v: v0, force: f0 }, AxisDemand { v: v1, force: f1 }];
-            let r = predict(&[A, A], &P, &d, floor, 0.0, rest);
+            let r = predict(&[A, A], &P, &d, floor, margin, rest);
             prop_assert!(r.supply_pressure.is_finite() && r.supply_pressure >= floor);
             for (i, x) in r.openings.iter().enumerate() {
                 prop_assert!(x.is_finite() && (-1.0..=1.0).contains(x));
@@ -463,9 +486,9 @@ mod properties {
                     prop_assert_eq!(*x, 0.0);
                 }
             }
-            // Every axis's requirement is met: PS covers it.
+            // Every axis's requirement is met: PS covers it, with the margin.
             for q in &r.requirements {
-                prop_assert!(r.supply_pressure >= q.supply_pressure);
+                prop_assert!(r.supply_pressure >= q.supply_pressure + margin);
             }
             let w = motor_speed(1e9, 7.5e12, r.total_flow(), 1e-12 * r.supply_pressure, 5e-7, 314.0);
             prop_assert!(w.is_finite() && (0.0..=314.0).contains(&w));

@@ -107,7 +107,8 @@ pub struct Params {
     pub mode: Mode,
     /// Ts, s.
     pub sample_period: f64,
-    /// Corner frequency of the demand filter, Hz (critically damped, 3rd order).
+    /// Corner frequency of the demand filter, Hz (critically damped, 3rd order). Its lag
+    /// 3/wc delays the whole feed-forward (12 ms at 40 Hz).
     pub filter_frequency: f64,
     pub fpvc_gains: [PiGains; 2],
     pub vpvc_gains: [PiGains; 2],
@@ -139,7 +140,9 @@ impl Default for Params {
         Params {
             mode: Mode::Vpvc,
             sample_period: 1e-3,
-            filter_frequency: 20.0,
+            // 40 Hz: 12 ms of feed-forward lag, half of 20 Hz's (campaign: max errors
+            // -0.1..-0.9 deg); 80 Hz made the shoulder worse (noisier acceleration).
+            filter_frequency: 40.0,
             fpvc_gains: [
                 PiGains { kp: 70.0, ki: 10.0 },
                 PiGains { kp: 90.0, ki: 10.0 },
@@ -160,7 +163,9 @@ impl Default for Params {
             fpvc_motor_speed: 1500.0 * PI / 30.0,
             fpvc_supply_pressure: 38e5,
             supply_pressure_floor: 5e5,
-            supply_pressure_margin: 0.0,
+            // 2 bar: the master meters (opening ~0.6-0.9) and its PI keeps authority
+            // (campaign: max errors -0.8..-4.3 deg, savings -2.6..-4.6 points).
+            supply_pressure_margin: 2e5,
             rest_speed: 1e-4,
             supply_pressure_rate_time_constant: 0.01,
             max_motor_speed: 3000.0 * PI / 30.0,

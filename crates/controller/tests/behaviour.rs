@@ -90,7 +90,7 @@ fn vpvc_returns_to_rest_after_a_step() {
     c.exit_initialization(0.0).unwrap();
     let mut t = 0.0;
     c.inputs.angle_demand[1] = 100f64.to_radians();
-    run(&mut c, &mut t, 50);
+    run(&mut c, &mut t, 25);
     // Only the elbow moves (retracting, decelerating). The resting shoulder still carries
     // the arm (and the elbow's reaction), and the pressure that would let it start against
     // that load, max(F/Ap + Pr/a, -F/Ar + a Pr), exceeds what the elbow needs as it
@@ -106,7 +106,12 @@ fn vpvc_returns_to_rest_after_a_step() {
     assert_eq!(o.master_actuator, 1);
     assert_eq!(o.valve_feedforward[0], 0.0);
     assert!(o.valve_feedforward[1] < 0.0 && o.valve_feedforward[1] > -1.0);
-    assert!((o.supply_pressure_prediction - hold).abs() < 1e-6, "{o:?}");
+    // PS is that holding pressure plus the margin.
+    let margin = c.params.supply_pressure_margin;
+    assert!(
+        (o.supply_pressure_prediction - (hold + margin)).abs() < 1e-6,
+        "{o:?}"
+    );
     assert!(hold > c.params.supply_pressure_floor);
     run(&mut c, &mut t, 1000);
     // The filter has settled: both axes at rest, no master, valves' feed-forward closed,
