@@ -1,16 +1,26 @@
 //! do_step and calculate_values must not allocate: counted with a global allocator.
+//!
+//! The count is per thread: the test harness's own threads allocate while a test runs.
 
 use controller::Controller;
 use fmi_export::CoSimModel;
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 struct Counting;
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        // try_with: the thread-local may already be gone while a thread shuts down.
+        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
         System.alloc(layout)
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -27,7 +37,7 @@ fn hot_path_does_not_allocate() {
         let mut c = Controller::new();
         c.params.mode = mode;
         c.exit_initialization(0.0).unwrap();
-        let before = ALLOCATIONS.load(Ordering::SeqCst);
+        let before = allocations();
         let mut t = 0.0;
         for k in 0..2000 {
             let s = (k as f64 * 0.003).sin();
@@ -38,6 +48,6 @@ fn hot_path_does_not_allocate() {
             t += 1e-3;
         }
         c.do_step(t, 0.0105).unwrap();
-        assert_eq!(ALLOCATIONS.load(Ordering::SeqCst), before, "{mode:?}");
+        assert_eq!(allocations(), before, "{mode:?}");
     }
 }
