@@ -215,10 +215,14 @@ impl fmt::Display for LongRun {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         writeln!(
             f,
-            "{}: {} steps in {:.1} s wall{}",
+            "{}: {} steps in {:.1} s wall; window mean power spread: hydraulic {:.4} %, pump {:.4} %, electrical {:.4} %; RSS growth first to last window {} KiB{}",
             self.scenario,
             self.steps,
             self.wall_s,
+            100.0 * self.power_spread(|w| w.hydraulic_power),
+            100.0 * self.power_spread(|w| w.pump_power),
+            100.0 * self.power_spread(|w| w.electrical_power),
+            self.rss_growth() / 1024,
             match &self.non_finite {
                 Some((t, n, v)) => format!(", NON-FINITE {n} = {v} at t = {t} s"),
                 None => String::new(),

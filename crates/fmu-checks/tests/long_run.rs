@@ -12,9 +12,12 @@
 //! - angles within the joint range the 80 mm stroke allows (arm-model geometry);
 //! - supply pressure within [-1 bar, relief cracking pressure + 2 bar];
 //! - |energy.balance_residual| <= 1e-3 * pump.energy at every point after start-up;
-//! - each window's mean hydraulic, pump and electrical power within 1 % of the mean of all
-//!   windows; each window's largest tracking error at most 0.1 deg above the first window's;
-//! - RSS at the end of the last window at most 1 MiB above that at the end of the first.
+//! - each window's mean hydraulic, pump and electrical power within 0.1 % of the mean of all
+//!   windows for 10 min windows, 1 % for the quick run's 10 s windows (VPVC's supply pressure
+//!   still settles during the first minute: 0.4 % seen); each window's largest tracking error
+//!   at most 0.1 deg above the first window's;
+//! - RSS at the end of the last window at most 256 KiB above that at the end of the first (a
+//!   leak of one smallest malloc chunk, 32 B, per step would show 1.6 MiB in the quick run).
 //!
 //! The runs share the process's RSS, so they take a lock and run one at a time.
 
@@ -27,10 +30,12 @@ use std::sync::Mutex;
 static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
 
 const STARTUP_S: f64 = 2.0;
-const POWER_SPREAD: f64 = 0.01;
+/// Allowed spread of window mean powers: 10 s windows, 10 min windows.
+const POWER_SPREAD_QUICK: f64 = 0.01;
+const POWER_SPREAD_HOUR: f64 = 0.001;
 const ERROR_GROWTH_DEG: f64 = 0.1;
 const RESIDUAL_RATIO: f64 = 1e-3;
-const RSS_GROWTH: i64 = 1 << 20;
+const RSS_GROWTH: i64 = 256 << 10;
 /// Cavitation floor (-1 bar gauge) and the overshoot allowed above the relief setting.
 const SUPPLY_FLOOR_PA: f64 = -1e5;
 const RELIEF_MARGIN_PA: f64 = 2e5;
@@ -41,11 +46,16 @@ fn run_and_check(test: usize, mode: Mode, window: f64, windows: usize) -> LongRu
     let s = paper::sine_test(test, mode);
     let r = long_run::run(&s, &fmus, STARTUP_S, window, windows).expect("the run completes");
     println!("{r}");
-    check(&r, &s.plant["relief.cracking_pressure"], windows);
+    let spread = if window >= 600.0 {
+        POWER_SPREAD_HOUR
+    } else {
+        POWER_SPREAD_QUICK
+    };
+    check(&r, s.plant["relief.cracking_pressure"], windows, spread);
     r
 }
 
-fn check(r: &LongRun, relief: &f64, windows: usize) {
+fn check(r: &LongRun, relief: f64, windows: usize, power_spread: f64) {
     assert_eq!(r.non_finite, None, "{}", r.scenario);
     assert_eq!(r.windows.len(), windows, "{}", r.scenario);
 
@@ -103,7 +113,7 @@ fn check(r: &LongRun, relief: &f64, windows: usize) {
         ),
     ] {
         assert!(
-            spread <= POWER_SPREAD,
+            spread <= power_spread,
             "{}: window means of {what} spread {:.3} %",
             r.scenario,
             100.0 * spread
