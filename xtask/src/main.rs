@@ -6,6 +6,9 @@
 //! - `test`: `fmu`, then every Rust test, then the Python checks (fmpy) in a venv it makes.
 //! - `paper`: `fmu`, then the paper's campaign with the harness, into `results/`.
 
+mod fuzz;
+mod valgrind;
+
 use clap::{Parser, Subcommand};
 use std::fs;
 use std::io::Write;
@@ -35,6 +38,17 @@ enum Cmd {
         #[arg(long)]
         python_only: bool,
     },
+    /// Run the libFuzzer targets of fuzz/ (cargo-fuzz, stable), each for a bounded time.
+    Fuzz {
+        /// Seconds per target.
+        #[arg(long, default_value_t = 300)]
+        seconds: u64,
+        /// Only this target (calls_controller, calls_plant, state_controller, state_plant).
+        #[arg(long)]
+        target: Option<String>,
+    },
+    /// Package the FMUs and run the C master, a closed loop and FMU-state loops under valgrind.
+    Valgrind,
     /// Package the FMUs and run the paper's experiments (report in results/).
     Paper {
         /// Output directory.
@@ -54,6 +68,8 @@ fn main() {
         Cmd::Fmu => package().map(|_| ()),
         Cmd::Test { python_only } => test(python_only),
         Cmd::Paper { out, jobs } => paper(&out, jobs),
+        Cmd::Fuzz { seconds, target } => fuzz::fuzz(seconds, target.as_deref()),
+        Cmd::Valgrind => valgrind::valgrind(),
     };
     if let Err(e) = r {
         eprintln!("xtask: {e}");
@@ -253,6 +269,9 @@ fn test(python_only: bool) -> Result<()> {
         t.args(["test", "--release", "--workspace"])
             .env("VPVC_FMU_DIR", target_dir().join("fmu"));
         run(&mut t)?;
+        // Quick hardening checks: the C master under valgrind, 20 s per fuzz target.
+        valgrind::c_master()?;
+        fuzz::fuzz(20, None)?;
     }
     let harness_dir = harness_reference_runs()?;
     let python = python_env()?;
