@@ -2,7 +2,8 @@
 //!
 //! Input: one mode byte, then data. Mode 0 passes the data as they are (the header and
 //! checksum checks are fuzzed); mode 1 overwrites the last four bytes with the right
-//! CRC-32 (mutations of a real state reach the payload decoder); mode 2 wraps the data as
+//! CRC-32 and, if the header parses, puts this build's GUID in it (mutations of a real
+//! state reach the payload decoder); mode 2 wraps the data as
 //! the payload of a correct header and checksum (the postcard decoder and `check_state`
 //! see arbitrary payloads). An accepted state must restore, step with finite results,
 //! serialize again and be accepted again.
@@ -32,13 +33,31 @@ pub fn header(guid: &str, payload_len: usize) -> Vec<u8> {
     out
 }
 
+/// `blob` with its GUID replaced by `guid`, if its header parses that far.
+fn with_guid(blob: &[u8], guid: &str) -> Vec<u8> {
+    let at = MAGIC.len() + 4;
+    if blob.len() < at + 2 || &blob[..MAGIC.len()] != MAGIC {
+        return blob.to_vec();
+    }
+    let glen = u16::from_le_bytes([blob[at], blob[at + 1]]) as usize;
+    let Some(rest) = blob.get(at + 2 + glen..) else {
+        return blob.to_vec();
+    };
+    let mut b = blob[..at].to_vec();
+    b.extend_from_slice(&(guid.len() as u16).to_le_bytes());
+    b.extend_from_slice(guid.as_bytes());
+    b.extend_from_slice(rest);
+    b
+}
+
 /// The bytes mode `data[0]` makes of `data[1..]`.
 pub fn bytes<M: CoSimModel>(data: &[u8]) -> Option<Vec<u8>> {
     let (&mode, rest) = data.split_first()?;
     Some(match mode % 3 {
         0 => rest.to_vec(),
         1 => {
-            let mut b = rest.to_vec();
+            // The GUID too is made this build's, so that seeds survive interface changes.
+            let mut b = with_guid(rest, model_guid::<M>());
             if b.len() >= 4 {
                 let n = b.len() - 4;
                 let crc = crc32fast::hash(&b[..n]);
