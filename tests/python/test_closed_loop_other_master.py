@@ -56,10 +56,15 @@ def run_with_fmpy(controller_fmu, plant_fmu, sc):
     rec_names = ["shoulder.angle", "elbow.angle", "supply_pressure", "hydraulic_power"]
     rec_vr = [plant.vr[n] for n in rec_names]
 
-    p.exitInitializationMode()
-    c.setReal(c_meas, p.getReal(p_out))
+    # Controller first, as the harness does: it starts from the plant's start angles; its
+    # commands at t = 0 (and in VPVC its predicted supply pressure) initialise the plant.
+    c.setReal(c_meas, [plant_params[f"{j}.angle_start"] for j in joints])
     c.setReal(c_dem, [demand(sc["demands"][j], 0.0) for j in joints])
     c.exitInitializationMode()
+    p.setReal(p_in, c.getReal(c_out))
+    if sc["mode"] == "vpvc" and "supply.pressure_start" not in sc.get("plant", {}):
+        p.setReal([plant.vr["supply.pressure_start"]], c.getReal([ctrl.vr["supply_pressure_prediction"]]))
+    p.exitInitializationMode()
 
     h, n = sc["step"], int(round(sc["duration"] / sc["step"]))
     rows = []

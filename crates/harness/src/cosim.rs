@@ -15,10 +15,13 @@
 //!    step 4 held: zero-order hold, as a sampled controller's DAC does).
 //!
 //! After the last step, 1-5 run once more at `t_N`, so the recording spans `[0, duration]`.
-//! Before the loop: parameters are set (Instantiated state), both FMUs enter initialisation,
-//! the plant leaves it first (its start angles are parameters), then the controller gets the
-//! plant's angles and the demands at t = 0 and leaves it, so its demand filter starts at rest
-//! on the demand.
+//! Before the loop: parameters are set (Instantiated state) and both FMUs enter
+//! initialisation. The controller leaves it first, given the plant's start angles (parameters:
+//! the plant starts at rest there) and the demands at t = 0, so its filter starts at rest on
+//! the demand; its commands at t = 0 are set on the plant, and in VPVC the plant's
+//! `supply.pressure_start` is set to the predicted supply pressure (unless the scenario sets
+//! it); then the plant leaves initialisation in equilibrium with those commands. If a wired
+//! plant output has no start parameter, the plant leaves first instead.
 
 use crate::error::{Error, Result};
 use crate::fmu::{Causality, Fmu, VarType};
@@ -477,8 +480,6 @@ pub fn run_scenario_with(scenario: &Scenario, fmus: &Fmus, opts: &RunOptions) ->
         s.inst.setup_experiment(0.0, Some(stop))?;
         s.inst.enter_initialization_mode()?;
     }
-    plant.inst.exit_initialization_mode()?;
-    plant.read_outputs()?;
     let demands = [&scenario.demands.shoulder, &scenario.demands.elbow];
     let set_controller_inputs = |ctrl: &mut Side, plant: &Side, t: f64| {
         for &(o, i) in &wiring.plant_to_controller {
@@ -488,9 +489,73 @@ pub fn run_scenario_with(scenario: &Scenario, fmus: &Fmus, opts: &RunOptions) ->
             ctrl.in_vals[i] = demands[j].angle(t);
         }
     };
-    set_controller_inputs(&mut ctrl, &plant, 0.0);
-    ctrl.write_inputs()?;
-    ctrl.inst.exit_initialization_mode()?;
+
+    // Initialisation, controller first where it can be: the plant starts at rest at its
+    // start angles, so the controller is initialised with those as its measured angles, and
+    // its commands at t = 0 reach the plant before the plant computes its initial state (the
+    // motor at the commanded speed; in VPVC the supply at the predicted pressure unless the
+    // scenario sets `supply.pressure_start`). Neither FMU then starts with a jerk.
+    let start_angle = |o: usize| -> Option<f64> {
+        let vr = plant.real_out_vrs[o];
+        let name = &plant
+            .md()
+            .variables
+            .iter()
+            .find(|v| v.value_reference == vr)?
+            .name;
+        let key = format!("{}.angle_start", name.strip_suffix(".angle")?);
+        plant_params
+            .iter()
+            .find(|(k, _)| *k == key)
+            .map(|(_, v)| *v)
+    };
+    let starts: Option<Vec<f64>> = wiring
+        .plant_to_controller
+        .iter()
+        .map(|&(o, _)| start_angle(o))
+        .collect();
+    if let Some(starts) = starts {
+        for (&(_, i), q) in wiring.plant_to_controller.iter().zip(starts) {
+            ctrl.in_vals[i] = q;
+        }
+        for &(i, j) in &wiring.demands {
+            ctrl.in_vals[i] = demands[j].angle(0.0);
+        }
+        ctrl.write_inputs()?;
+        ctrl.inst.exit_initialization_mode()?;
+        ctrl.read_outputs()?;
+        for &(o, i) in &wiring.controller_to_plant {
+            plant.in_vals[i] = ctrl.real_out[o];
+        }
+        plant.write_inputs()?;
+        let sets_supply = plant_params
+            .iter()
+            .any(|(k, _)| k == "supply.pressure_start");
+        if scenario.mode == Mode::Vpvc
+            && !sets_supply
+            && plant.md().get("supply.pressure_start").is_some()
+        {
+            let predicted = ctrl
+                .md()
+                .get("supply_pressure_prediction")
+                .map(|v| v.value_reference);
+            if let Some(k) =
+                predicted.and_then(|vr| ctrl.real_out_vrs.iter().position(|&r| r == vr))
+            {
+                plant
+                    .inst
+                    .set_by_name("supply.pressure_start", ctrl.real_out[k])?;
+            }
+        }
+        plant.inst.exit_initialization_mode()?;
+        plant.read_outputs()?;
+    } else {
+        plant.inst.exit_initialization_mode()?;
+        plant.read_outputs()?;
+        set_controller_inputs(&mut ctrl, &plant, 0.0);
+        ctrl.write_inputs()?;
+        ctrl.inst.exit_initialization_mode()?;
+    }
 
     // Recording, preallocated for every point.
     let mut channels: Vec<Channel> = ["shoulder", "elbow"]
