@@ -329,24 +329,38 @@ fn check_settable<M>(v: &model_description::Variable<M>, state: State) -> Result
     Ok(())
 }
 
+/// fmi2GetReal/Integer/Boolean: `read` gives the value of a variable of the wanted type, or
+/// None for a variable of another type.
+unsafe fn get_values<M: CoSimModel, T>(
+    c: fmi2Component,
+    name: &str,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *mut T,
+    wanted: &str,
+    read: impl Fn(&Kind<M>, &M) -> Option<T>,
+) -> fmi2Status {
+    call::<M>(c, name, st::GET, |inst| {
+        let vr = slice(vr, n, "vr[]")?;
+        let value = slice_mut(value, n, "value[]")?;
+        inst.update();
+        for (r, out) in vr.iter().zip(value.iter_mut()) {
+            let v = lookup::<M>(*r)?;
+            *out = read(&v.kind, &inst.model).ok_or_else(|| wrong_type(v, *r, wanted))?;
+        }
+        Ok(OK)
+    })
+}
+
 pub unsafe fn get_real<M: CoSimModel>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     n: usize,
     value: *mut f64,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2GetReal", st::GET, |inst| {
-        let vr = slice(vr, n, "vr[]")?;
-        let value = slice_mut(value, n, "value[]")?;
-        inst.update();
-        for (r, out) in vr.iter().zip(value.iter_mut()) {
-            let v = lookup::<M>(*r)?;
-            match &v.kind {
-                Kind::Real(rv) => *out = (rv.get)(&inst.model),
-                _ => return Err(wrong_type(v, *r, "Real")),
-            }
-        }
-        Ok(OK)
+    get_values::<M, _>(c, "fmi2GetReal", vr, n, value, "Real", |k, m| match k {
+        Kind::Real(rv) => Some((rv.get)(m)),
+        _ => None,
     })
 }
 
@@ -356,19 +370,18 @@ pub unsafe fn get_integer<M: CoSimModel>(
     n: usize,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2GetInteger", st::GET, |inst| {
-        let vr = slice(vr, n, "vr[]")?;
-        let value = slice_mut(value, n, "value[]")?;
-        inst.update();
-        for (r, out) in vr.iter().zip(value.iter_mut()) {
-            let v = lookup::<M>(*r)?;
-            match &v.kind {
-                Kind::Integer(iv) => *out = (iv.get)(&inst.model),
-                _ => return Err(wrong_type(v, *r, "Integer or Enumeration")),
-            }
-        }
-        Ok(OK)
-    })
+    get_values::<M, _>(
+        c,
+        "fmi2GetInteger",
+        vr,
+        n,
+        value,
+        "Integer or Enumeration",
+        |k, m| match k {
+            Kind::Integer(iv) => Some((iv.get)(m)),
+            _ => None,
+        },
+    )
 }
 
 pub unsafe fn get_boolean<M: CoSimModel>(
@@ -377,19 +390,18 @@ pub unsafe fn get_boolean<M: CoSimModel>(
     n: usize,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2GetBoolean", st::GET, |inst| {
-        let vr = slice(vr, n, "vr[]")?;
-        let value = slice_mut(value, n, "value[]")?;
-        inst.update();
-        for (r, out) in vr.iter().zip(value.iter_mut()) {
-            let v = lookup::<M>(*r)?;
-            match &v.kind {
-                Kind::Boolean(bv) => *out = (bv.get)(&inst.model) as fmi2Boolean,
-                _ => return Err(wrong_type(v, *r, "Boolean")),
-            }
-        }
-        Ok(OK)
-    })
+    get_values::<M, _>(
+        c,
+        "fmi2GetBoolean",
+        vr,
+        n,
+        value,
+        "Boolean",
+        |k, m| match k {
+            Kind::Boolean(bv) => Some((bv.get)(m) as fmi2Boolean),
+            _ => None,
+        },
+    )
 }
 
 pub unsafe fn get_string<M: CoSimModel>(
@@ -793,18 +805,38 @@ pub unsafe fn do_step<M: CoSimModel>(
     })
 }
 
-pub unsafe fn get_status<M: CoSimModel>(
+/// The fmi2Get*Status functions: `answer` gives the value of a status kind, or the warning
+/// that goes with fmi2Discard when the kind has no value of this type.
+unsafe fn status<M: CoSimModel, T>(
     c: fmi2Component,
-    kind: fmi2StatusKind,
-    value: *mut fmi2Status,
+    name: &str,
+    value: *mut T,
+    answer: impl FnOnce(&Instance<M>) -> Result<T, String>,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2GetStatus", st::GET_STATUS, |inst| {
+    call::<M>(c, name, st::GET_STATUS, |inst| {
         if value.is_null() {
             return Err("value is NULL".into());
         }
-        let _ = kind;
-        inst.logger.warning("fmi2GetStatus: no status kind applies: doStep is synchronous and never returns fmi2Pending");
-        Ok(DISCARD)
+        match answer(inst) {
+            Ok(v) => {
+                *value = v;
+                Ok(OK)
+            }
+            Err(why) => {
+                inst.logger.warning(&format!("{name}: {why}"));
+                Ok(DISCARD)
+            }
+        }
+    })
+}
+
+pub unsafe fn get_status<M: CoSimModel>(
+    c: fmi2Component,
+    _kind: fmi2StatusKind,
+    value: *mut fmi2Status,
+) -> fmi2Status {
+    status::<M, _>(c, "fmi2GetStatus", value, |_| {
+        Err("no status kind applies: doStep is synchronous and never returns fmi2Pending".into())
     })
 }
 
@@ -813,16 +845,13 @@ pub unsafe fn get_real_status<M: CoSimModel>(
     kind: fmi2StatusKind,
     value: *mut f64,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2GetRealStatus", st::GET_STATUS, |inst| {
-        if value.is_null() {
-            return Err("value is NULL".into());
-        }
+    status::<M, _>(c, "fmi2GetRealStatus", value, |inst| {
         if kind == fmi2StatusKind_fmi2LastSuccessfulTime {
-            *value = inst.last_successful_time;
-            Ok(OK)
+            Ok(inst.last_successful_time)
         } else {
-            inst.logger.warning(&format!("fmi2GetRealStatus: status kind {kind} has no Real value (only fmi2LastSuccessfulTime)"));
-            Ok(DISCARD)
+            Err(format!(
+                "status kind {kind} has no Real value (only fmi2LastSuccessfulTime)"
+            ))
         }
     })
 }
@@ -832,14 +861,8 @@ pub unsafe fn get_integer_status<M: CoSimModel>(
     kind: fmi2StatusKind,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2GetIntegerStatus", st::GET_STATUS, |inst| {
-        if value.is_null() {
-            return Err("value is NULL".into());
-        }
-        inst.logger.warning(&format!(
-            "fmi2GetIntegerStatus: status kind {kind} has no Integer value"
-        ));
-        Ok(DISCARD)
+    status::<M, _>(c, "fmi2GetIntegerStatus", value, |_| {
+        Err(format!("status kind {kind} has no Integer value"))
     })
 }
 
@@ -848,17 +871,13 @@ pub unsafe fn get_boolean_status<M: CoSimModel>(
     kind: fmi2StatusKind,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2GetBooleanStatus", st::GET_STATUS, |inst| {
-        if value.is_null() {
-            return Err("value is NULL".into());
-        }
+    status::<M, _>(c, "fmi2GetBooleanStatus", value, |_| {
         if kind == fmi2StatusKind_fmi2Terminated {
-            // The model never asks the master to stop.
-            *value = 0;
-            Ok(OK)
+            Ok(0) // the model never asks the master to stop
         } else {
-            inst.logger.warning(&format!("fmi2GetBooleanStatus: status kind {kind} has no Boolean value (only fmi2Terminated)"));
-            Ok(DISCARD)
+            Err(format!(
+                "status kind {kind} has no Boolean value (only fmi2Terminated)"
+            ))
         }
     })
 }
@@ -868,13 +887,9 @@ pub unsafe fn get_string_status<M: CoSimModel>(
     kind: fmi2StatusKind,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2GetStringStatus", st::GET_STATUS, |inst| {
-        if value.is_null() {
-            return Err("value is NULL".into());
-        }
-        inst.logger.warning(&format!(
-            "fmi2GetStringStatus: status kind {kind} has no String value: no step is pending"
-        ));
-        Ok(DISCARD)
+    status::<M, _>(c, "fmi2GetStringStatus", value, |_| {
+        Err(format!(
+            "status kind {kind} has no String value: no step is pending"
+        ))
     })
 }
