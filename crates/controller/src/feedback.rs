@@ -1,6 +1,8 @@
 //! Feedback (eqs 21-22): PI on each valve, P on the motor through the master actuator.
 //! Errors are cylinder positions in metres, `e = yd - y` (extension positive).
 
+use crate::feedforward::sign;
+
 use crate::params::PiGains;
 use serde::{Deserialize, Serialize};
 
@@ -44,20 +46,10 @@ impl ValvePi {
     }
 }
 
-fn sgn(x: f64) -> f64 {
-    if x > 0.0 {
-        1.0
-    } else if x < 0.0 {
-        -1.0
-    } else {
-        0.0
-    }
-}
-
 /// Eq 21: `w = w_ff + Kp_motor e_j sgn(x_j)` with the master's valve command x_j (its sign
 /// says which chamber the pump flow reaches), clamped to 0..w_max.
 pub fn motor_speed_command(w_ff: f64, kp_motor: f64, e_j: f64, x_j: f64, max_speed: f64) -> f64 {
-    (w_ff + kp_motor * e_j * sgn(x_j)).clamp(0.0, max_speed)
+    (w_ff + kp_motor * e_j * sign(x_j)).clamp(0.0, max_speed)
 }
 
 #[cfg(test)]

@@ -45,7 +45,8 @@ pub struct AxisDemand {
     pub force: f64,
 }
 
-fn sign(x: f64) -> f64 {
+/// -1, 0 or +1 (unlike `f64::signum`, 0 for 0: no flow, no direction).
+pub(crate) fn sign(x: f64) -> f64 {
     if x > 0.0 {
         1.0
     } else if x < 0.0 {
