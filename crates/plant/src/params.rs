@@ -88,7 +88,7 @@ impl Params {
 
     /// Checks the parameters a user may have set; the message names the bad one.
     pub fn validate(&self) -> Result<(), String> {
-        let positive: [(&str, f64); 22] = [
+        let positive: [(&str, f64); 23] = [
             ("valve.natural_frequency", self.spool.wn),
             ("valve.damping_ratio", self.spool.zeta),
             ("valve.slew_rate", self.spool.slew_rate),
@@ -96,6 +96,7 @@ impl Params {
             ("valve.regularisation_pressure", self.lands.delta),
             ("cylinder.piston_area", self.cylinder.ap),
             ("cylinder.annulus_area", self.cylinder.ar),
+            ("cylinder.stroke", self.cylinder.stroke),
             ("cylinder.dead_volume", self.cylinder.dead_volume),
             ("cylinder.coulomb_velocity", self.cylinder.coulomb_velocity),
             ("supply.hose_volume", self.supply.hose_volume),
