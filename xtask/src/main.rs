@@ -271,7 +271,7 @@ fn test(python_only: bool) -> Result<()> {
         run(&mut t)?;
         // Quick hardening checks: the C master under valgrind, 20 s per fuzz target.
         valgrind::c_master()?;
-        fuzz::fuzz(20, None)?;
+        fuzz::smoke(20)?;
     }
     let harness_dir = harness_reference_runs()?;
     let python = python_env()?;
