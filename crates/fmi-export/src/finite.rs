@@ -45,7 +45,7 @@ impl Finder {
     }
 }
 
-impl<'a> ser::Serializer for &'a mut Finder {
+impl ser::Serializer for &mut Finder {
     type Ok = ();
     type Error = NotFinite;
     type SerializeSeq = Self;
@@ -165,7 +165,7 @@ impl<'a> ser::Serializer for &'a mut Finder {
 
 macro_rules! elements {
     ($($tr:ident :: $f:ident),*) => {$(
-        impl<'a> ser::$tr for &'a mut Finder {
+        impl ser::$tr for &mut Finder {
             type Ok = ();
             type Error = NotFinite;
             fn $f<T: Serialize + ?Sized>(&mut self, v: &T) -> R {
@@ -184,7 +184,7 @@ elements!(
     SerializeTupleVariant::serialize_field
 );
 
-impl<'a> ser::SerializeMap for &'a mut Finder {
+impl ser::SerializeMap for &mut Finder {
     type Ok = ();
     type Error = NotFinite;
     fn serialize_key<T: Serialize + ?Sized>(&mut self, k: &T) -> R {
@@ -200,7 +200,7 @@ impl<'a> ser::SerializeMap for &'a mut Finder {
 
 macro_rules! fields {
     ($($tr:ident),*) => {$(
-        impl<'a> ser::$tr for &'a mut Finder {
+        impl ser::$tr for &mut Finder {
             type Ok = ();
             type Error = NotFinite;
             fn serialize_field<T: Serialize + ?Sized>(&mut self, name: &'static str, v: &T) -> R {

@@ -443,7 +443,9 @@ impl<'a, M: CoSimModel> Master<'a, M> {
     }
 
     /// Every Real of instance `c`: all must be finite after a successful step.
-    pub fn assert_reals_finite(&self, c: fmi2Component, after: &str) {
+    /// # Safety
+    /// `c` is a live instance of this FMU.
+    pub unsafe fn assert_reals_finite(&self, c: fmi2Component, after: &str) {
         let (vrs, values) = self.reals(c);
         for (vr, x) in vrs.iter().zip(&values) {
             assert!(
@@ -454,17 +456,17 @@ impl<'a, M: CoSimModel> Master<'a, M> {
         }
     }
 
-    pub fn reals(&self, c: fmi2Component) -> (Vec<u32>, Vec<f64>) {
+    /// # Safety
+    /// `c` is a live instance of this FMU.
+    pub unsafe fn reals(&self, c: fmi2Component) -> (Vec<u32>, Vec<f64>) {
         let vrs: Vec<u32> = (0..self.vars.len() as u32)
             .filter(|&k| matches!(self.vars[k as usize].kind, Kind::Real(_)))
             .collect();
         let mut values = vec![0.0; vrs.len()];
-        let s = unsafe {
-            checked(
-                "fmi2GetReal(all)",
-                f!(self.api, get_real)(c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()),
-            )
-        };
+        let s = checked(
+            "fmi2GetReal(all)",
+            f!(self.api, get_real)(c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()),
+        );
         assert_eq!(s, OK, "fmi2GetReal of every Real refused after a good step");
         (vrs, values)
     }
@@ -475,7 +477,7 @@ impl<'a, M: CoSimModel> Master<'a, M> {
         let st = unsafe { checked("fmi2DoStep", f!(self.api, do_step)(c, t, h, no_set_prior)) };
         if succeeded(st) {
             self.slots[s].as_mut().expect("live").time = t + h;
-            self.assert_reals_finite(c, &format!("fmi2DoStep(t = {t}, h = {h})"));
+            unsafe { self.assert_reals_finite(c, &format!("fmi2DoStep(t = {t}, h = {h})")) };
         }
         st
     }
