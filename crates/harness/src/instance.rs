@@ -38,8 +38,16 @@ pub struct Instance {
 unsafe impl Send for Instance {}
 
 impl Instance {
-    /// fmi2Instantiate a Co-Simulation instance with logging on.
+    /// fmi2Instantiate a Co-Simulation instance with loggingOn = fmi2False: the FMU still
+    /// reports its errors and warnings (which an `Error::Fmu` quotes), but does not format a
+    /// debug message (logCalls, logEvents) on every call.
     pub fn new(fmu: &Arc<Fmu>, name: &str) -> Result<Instance> {
+        Instance::with_debug_log(fmu, name, false)
+    }
+
+    /// fmi2Instantiate with loggingOn = `debug_log`: on, the FMU also logs its debug
+    /// categories (every call, events), and an error then quotes the calls that led to it.
+    pub fn with_debug_log(fmu: &Arc<Fmu>, name: &str, debug_log: bool) -> Result<Instance> {
         let sink = Box::new(LogSink::default());
         let logger: unsafe extern "C" fn(
             fmi2ComponentEnvironment,
@@ -69,7 +77,7 @@ impl Instance {
                 fmu.resource_uri.as_ptr(),
                 &*callbacks,
                 fmi2False as fmi2Boolean,
-                fmi2True as fmi2Boolean,
+                debug_log as fmi2Boolean,
             )
         };
         if component.is_null() {

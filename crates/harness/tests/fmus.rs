@@ -203,7 +203,36 @@ fn an_fmu_error_is_surfaced_with_the_fmus_own_message() {
             assert_eq!(instance, "refuses");
             assert_eq!(function, "fmi2SetInteger");
             assert_eq!(status, "fmi2Error");
-            assert!(!log.is_empty(), "the FMU's log message is quoted");
+            // loggingOn = fmi2False: the error is quoted, and nothing but errors and warnings.
+            assert!(
+                log.iter()
+                    .any(|m| m.contains("[fmi2Error]") && m.contains("fmi2SetInteger")),
+                "the FMU's error message is quoted: {log:?}"
+            );
+            assert!(
+                log.iter().all(|m| !m.contains("[logCalls]")),
+                "no debug messages: {log:?}"
+            );
+        }
+        other => panic!("expected an FMU error, got {other:?}"),
+    }
+}
+
+/// With the debug log on, the FMU logs its calls too, and an error quotes them.
+#[test]
+fn the_debug_log_quotes_the_calls_before_an_error() {
+    let f = fmus();
+    let mut c = Instance::with_debug_log(&f.controller, "chatty", true).unwrap();
+    c.setup_experiment(0.0, Some(1.0)).unwrap();
+    c.enter_initialization_mode().unwrap();
+    c.exit_initialization_mode().unwrap();
+    match c.set_by_name("mode", 1.0) {
+        Err(Error::Fmu { log, .. }) => {
+            assert!(
+                log.iter().any(|m| m.contains("[logCalls]")),
+                "the calls are logged: {log:?}"
+            );
+            assert!(log.iter().any(|m| m.contains("[fmi2Error]")), "{log:?}");
         }
         other => panic!("expected an FMU error, got {other:?}"),
     }
@@ -229,7 +258,11 @@ fn a_failed_step_reports_the_time_and_the_fmus_message() {
         } => {
             assert_eq!(function, "fmi2DoStep");
             assert_eq!(time, Some(0.5));
-            assert!(!log.is_empty(), "{text}");
+            assert!(
+                log.iter()
+                    .any(|m| m.contains("[fmi2Error]") && m.contains("fmi2DoStep")),
+                "{text}"
+            );
         }
         other => panic!("expected an FMU error, got {other:?}"),
     }
