@@ -2,7 +2,7 @@
 
 use crate::cosim::{default_fmu_dir, Fmus};
 use crate::error::{Error, Result};
-use crate::paper::{self, run_many};
+use crate::paper::{self, run_many_with, CampaignOptions};
 use crate::report;
 use crate::scenario::Scenario;
 use clap::{Args, Parser, Subcommand};
@@ -59,10 +59,23 @@ pub struct Common {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Instantiate the FMUs with their debug log on (every FMI call logged; an error then
+    /// quotes the calls before it). Slower; off, the FMUs still log errors and warnings.
+    #[arg(long)]
+    pub fmu_debug_log: bool,
 }
 
 fn load(common: &Common) -> Result<Fmus> {
     Fmus::load(&common.fmu_dir.clone().unwrap_or_else(default_fmu_dir))
+}
+
+fn campaign_options(common: &Common) -> CampaignOptions {
+    CampaignOptions {
+        fmu_dir: common.fmu_dir.clone(),
+        jobs: common.jobs,
+        progress: !common.quiet,
+        fmu_debug_log: common.fmu_debug_log,
+    }
 }
 
 /// A scenario argument: a file if one exists at that path, else a built-in name.
@@ -107,7 +120,7 @@ pub fn main_with(cli: Cli) -> Result<()> {
                 scenarios.retain(|s| only.contains(&s.name));
             }
             let fmus = load(&common)?;
-            let c = run_many(&scenarios, &fmus, common.jobs, !common.quiet)?;
+            let c = run_many_with(&scenarios, &fmus, &campaign_options(&common))?;
             let s = report::write_campaign(&c, &common.out, common.csv_every)?;
             for t in &s.sine_tests {
                 println!(
@@ -140,7 +153,7 @@ pub fn main_with(cli: Cli) -> Result<()> {
                 .map(|a| resolve(a))
                 .collect::<Result<Vec<_>>>()?;
             let fmus = load(&common)?;
-            let c = run_many(&scenarios, &fmus, common.jobs, !common.quiet)?;
+            let c = run_many_with(&scenarios, &fmus, &campaign_options(&common))?;
             std::fs::create_dir_all(&common.out)
                 .map_err(|e| Error::io(common.out.display().to_string(), e))?;
             for r in &c.runs {

@@ -22,12 +22,16 @@
 //! `supply.pressure_start` is set to the predicted supply pressure (unless the scenario sets
 //! it); then the plant leaves initialisation in equilibrium with those commands. If a wired
 //! plant output has no start parameter, the plant leaves first instead.
+//!
+//! [`CoSim`] is this loop, streaming (the values at the current point only); it is the one
+//! loop of the workspace: [`run_scenario_with`] records each point of one, and the long-run
+//! checks of crate fmu-checks step them for an hour in constant memory.
 
 use crate::error::{Error, Result};
-use crate::fmu::{Causality, Fmu, VarType};
+use crate::fmu::{Causality, Fmu, ScalarVariable, VarType};
 use crate::instance::Instance;
 use crate::metrics::{self, RunMetrics};
-use crate::scenario::{Mode, Scenario};
+use crate::scenario::{Demand, Mode, Scenario};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
@@ -68,6 +72,9 @@ pub struct RunOptions {
     pub fmu_dir: Option<PathBuf>,
     /// Advanced by the number of communication steps done.
     pub progress: Option<indicatif::ProgressBar>,
+    /// Instantiate the FMUs with loggingOn = fmi2True (their logCalls and logEvents
+    /// categories): an error then quotes the calls before it; every FMI call formats a message.
+    pub fmu_debug_log: bool,
 }
 
 /// One recorded variable: `controller.<name>`, `plant.<name>` or `demand.<joint>.angle`.
@@ -133,26 +140,36 @@ struct Side {
     inst: Instance,
     label: &'static str,
     real_out_vrs: Vec<u32>,
+    real_out_names: Vec<String>,
     real_out: Vec<f64>,
     int_out_vrs: Vec<u32>,
     int_out: Vec<i32>,
     extra_vrs: Vec<u32>,
+    /// (`<label>.<name>`, unit) of each extra, for the channel list.
+    extra_channels: Vec<(String, String)>,
     extra: Vec<f64>,
     in_vrs: Vec<u32>,
     in_vals: Vec<f64>,
 }
 
 impl Side {
-    fn new(fmu: &Arc<Fmu>, label: &'static str, instance_name: &str) -> Result<Side> {
+    fn new(
+        fmu: &Arc<Fmu>,
+        label: &'static str,
+        instance_name: &str,
+        debug_log: bool,
+    ) -> Result<Side> {
         let md = &fmu.description;
-        let pick = |t: &[VarType]| -> Vec<u32> {
+        let pick = |t: &[VarType]| -> Vec<&ScalarVariable> {
             md.with_causality(Causality::Output)
                 .filter(|v| t.contains(&v.var_type))
-                .map(|v| v.value_reference)
                 .collect()
         };
-        let real_out_vrs = pick(&[VarType::Real]);
-        let int_out_vrs = pick(&[VarType::Integer, VarType::Enumeration]);
+        let real_outs = pick(&[VarType::Real]);
+        let int_out_vrs: Vec<u32> = pick(&[VarType::Integer, VarType::Enumeration])
+            .iter()
+            .map(|v| v.value_reference)
+            .collect();
         let inputs: Vec<_> = md.with_causality(Causality::Input).collect();
         if let Some(v) = inputs.iter().find(|v| v.var_type != VarType::Real) {
             return Err(Error::Connection(format!(
@@ -162,14 +179,16 @@ impl Side {
         }
         let in_vrs: Vec<u32> = inputs.iter().map(|v| v.value_reference).collect();
         Ok(Side {
-            inst: Instance::new(fmu, instance_name)?,
+            inst: Instance::with_debug_log(fmu, instance_name, debug_log)?,
             label,
-            real_out: vec![0.0; real_out_vrs.len()],
+            real_out: vec![0.0; real_outs.len()],
+            real_out_vrs: real_outs.iter().map(|v| v.value_reference).collect(),
+            real_out_names: real_outs.iter().map(|v| v.name.clone()).collect(),
             int_out: vec![0; int_out_vrs.len()],
             in_vals: inputs.iter().map(|v| v.start.unwrap_or(0.0)).collect(),
-            real_out_vrs,
             int_out_vrs,
             extra_vrs: Vec::new(),
+            extra_channels: Vec::new(),
             extra: Vec::new(),
             in_vrs,
         })
@@ -180,12 +199,7 @@ impl Side {
     }
 
     fn output_index(&self, name: &str) -> Option<usize> {
-        let vr = self
-            .md()
-            .get(name)
-            .filter(|v| v.causality == Causality::Output && v.var_type == VarType::Real)?
-            .value_reference;
-        self.real_out_vrs.iter().position(|&r| r == vr)
+        self.real_out_names.iter().position(|n| n == name)
     }
 
     fn input_index(&self, name: &str) -> Option<usize> {
@@ -211,6 +225,26 @@ impl Side {
             .collect()
     }
 
+    /// Records `name` (a variable of this FMU) too: a Real that is not an output (those are
+    /// recorded anyway) is read each step as an extra.
+    fn add_extra(&mut self, full_name: &str, name: &str) -> Result<()> {
+        let v = self.md().variable(name)?.clone();
+        if v.var_type != VarType::Real {
+            return Err(Error::BadVariableUse {
+                fmu: self.inst.fmu().name().into(),
+                name: name.into(),
+                problem: "is not Real: only Real extras can be recorded (Integer outputs are recorded anyway)".into(),
+            });
+        }
+        if v.causality != Causality::Output {
+            self.extra_vrs.push(v.value_reference);
+            self.extra.push(0.0);
+            self.extra_channels
+                .push((full_name.to_string(), v.unit.unwrap_or_default()));
+        }
+        Ok(())
+    }
+
     #[inline]
     fn read_outputs(&mut self) -> Result<()> {
         self.inst
@@ -230,44 +264,46 @@ impl Side {
         self.inst.set_reals(&self.in_vrs, &self.in_vals)
     }
 
-    /// Channel names and units, in the order `record_into` pushes values.
+    /// Channel names and units, in the order `values` yields them.
     fn channels(&self) -> Vec<Channel> {
         let md = self.md();
-        let by_vr = |vr: u32, want_output: bool| {
+        let output = |vr: u32| {
             md.variables
                 .iter()
-                .find(|v| {
-                    v.value_reference == vr && (!want_output || v.causality == Causality::Output)
-                })
+                .find(|v| v.value_reference == vr && v.causality == Causality::Output)
                 .expect("vr from this description")
         };
-        let mut ch = Vec::new();
-        for &vr in &self.real_out_vrs {
-            let v = by_vr(vr, true);
-            ch.push((v.name.clone(), v.unit.clone().unwrap_or_default()));
-        }
-        for &vr in &self.int_out_vrs {
-            ch.push((by_vr(vr, true).name.clone(), String::new()));
-        }
-        ch.into_iter()
-            .map(|(n, unit)| Channel {
-                name: format!("{}.{n}", self.label),
+        let outputs = self
+            .real_out_vrs
+            .iter()
+            .map(|&vr| {
+                let v = output(vr);
+                (v.name.clone(), v.unit.clone().unwrap_or_default())
+            })
+            .chain(
+                self.int_out_vrs
+                    .iter()
+                    .map(|&vr| (output(vr).name.clone(), String::new())),
+            )
+            .map(|(n, unit)| (format!("{}.{n}", self.label), unit));
+        outputs
+            .chain(self.extra_channels.iter().cloned())
+            .map(|(name, unit)| Channel {
+                name,
                 unit,
                 data: Vec::new(),
             })
             .collect()
     }
 
-    fn record_into(&self, channels: &mut [Channel]) {
-        let vals = self
-            .real_out
+    /// The current values: Real outputs, Integer outputs, extras.
+    #[inline]
+    fn values(&self) -> impl Iterator<Item = f64> + '_ {
+        self.real_out
             .iter()
             .copied()
             .chain(self.int_out.iter().map(|&i| i as f64))
-            .chain(self.extra.iter().copied());
-        for (c, v) in channels.iter_mut().zip(vals) {
-            c.data.push(v);
-        }
+            .chain(self.extra.iter().copied())
     }
 }
 
@@ -423,209 +459,342 @@ pub fn effective_parameters(s: &Scenario) -> (Parameters, Parameters) {
     (controller, plant.into_iter().collect())
 }
 
-/// Runs `scenario` with already loaded FMUs.
-pub fn run_scenario_with(scenario: &Scenario, fmus: &Fmus, opts: &RunOptions) -> Result<RunResult> {
-    scenario.validate().map_err(|reason| Error::Scenario {
-        origin: scenario.name.clone(),
-        reason,
-    })?;
-    let mut ctrl = Side::new(
-        &fmus.controller,
-        "controller",
-        &format!("{}-controller", scenario.name),
-    )?;
-    let mut plant = Side::new(&fmus.plant, "plant", &format!("{}-plant", scenario.name))?;
-    let wiring = wire(scenario, &ctrl, &plant)?;
+/// A controller + plant co-simulation that streams: it keeps only the values at the current
+/// communication point, so a run of any length uses constant memory. [`run_scenario_with`]
+/// records each point of one; the long-run checks (crate fmu-checks) summarise them.
+///
+/// [`CoSim::new`] validates the scenario, instantiates both FMUs, wires them, sets the
+/// parameters, initialises them (module doc) and exchanges at t = 0 (steps 1-4); each
+/// [`CoSim::step`] does step 6 and the exchange at the next point. After `new` and after each
+/// `step`, the accessors give the values at [`CoSim::time`] that step 5 records.
+/// Several `CoSim`s may live and be stepped in any order in one thread, or move between
+/// threads: each owns its instances.
+pub struct CoSim {
+    ctrl: Side,
+    plant: Side,
+    wiring: Wiring,
+    demands: [Demand; 2],
+    /// The demands at the current point (shoulder, elbow), rad: what the controller was given.
+    demand_now: [f64; 2],
+    h: f64,
+    /// The scenario's number of communication steps.
+    n: usize,
+    k: usize,
+    /// Wall time inside fmi2DoStep so far (controller, plant), s.
+    do_step_s: [f64; 2],
+}
 
-    // Extra recorded variables (locals, parameters...): Real only, read each step.
-    let mut extra_channels: [Vec<Channel>; 2] = [Vec::new(), Vec::new()];
-    for name in &scenario.record {
-        let (side, k, n) = match name.split_once('.') {
-            Some(("controller", n)) => (&mut ctrl, 0, n),
-            Some(("plant", n)) => (&mut plant, 1, n),
-            _ => {
-                return Err(Error::Connection(format!(
-                    "record `{name}`: write controller.<name> or plant.<name>"
-                )))
+impl CoSim {
+    /// Both FMUs instantiated with loggingOn = fmi2False (errors and warnings are logged).
+    pub fn new(scenario: &Scenario, fmus: &Fmus) -> Result<CoSim> {
+        CoSim::with_debug_log(scenario, fmus, false)
+    }
+
+    /// As [`CoSim::new`], with the FMUs' debug log categories on (`debug_log`): an error then
+    /// quotes the calls that led to it, at the cost of a formatted message per FMI call.
+    pub fn with_debug_log(scenario: &Scenario, fmus: &Fmus, debug_log: bool) -> Result<CoSim> {
+        scenario.validate().map_err(|reason| Error::Scenario {
+            origin: scenario.name.clone(),
+            reason,
+        })?;
+        let name = &scenario.name;
+        let mut ctrl = Side::new(
+            &fmus.controller,
+            "controller",
+            &format!("{name}-controller"),
+            debug_log,
+        )?;
+        let mut plant = Side::new(&fmus.plant, "plant", &format!("{name}-plant"), debug_log)?;
+        let wiring = wire(scenario, &ctrl, &plant)?;
+
+        // Extra recorded variables (locals, parameters...): Real only, read each step.
+        for full in &scenario.record {
+            match full.split_once('.') {
+                Some(("controller", n)) => ctrl.add_extra(full, n)?,
+                Some(("plant", n)) => plant.add_extra(full, n)?,
+                _ => {
+                    return Err(Error::Connection(format!(
+                        "record `{full}`: write controller.<name> or plant.<name>"
+                    )))
+                }
             }
+        }
+
+        let (ctrl_params, plant_params) = effective_parameters(scenario);
+        for (k, v) in &ctrl_params {
+            ctrl.inst.set_by_name(k, *v)?;
+        }
+        for (k, v) in &plant_params {
+            plant.inst.set_by_name(k, *v)?;
+        }
+
+        let n = scenario.steps();
+        let stop = n as f64 * scenario.step;
+        for s in [&mut ctrl, &mut plant] {
+            s.inst.setup_experiment(0.0, Some(stop))?;
+            s.inst.enter_initialization_mode()?;
+        }
+        let mut cs = CoSim {
+            ctrl,
+            plant,
+            wiring,
+            demands: [
+                scenario.demands.shoulder.clone(),
+                scenario.demands.elbow.clone(),
+            ],
+            demand_now: [0.0; 2],
+            h: scenario.step,
+            n,
+            k: 0,
+            do_step_s: [0.0; 2],
         };
-        let v = side.md().variable(n)?.clone();
-        if v.var_type != VarType::Real {
-            return Err(Error::BadVariableUse { fmu: side.inst.fmu().name().into(), name: n.into(), problem: "is not Real: only Real extras can be recorded (Integer outputs are recorded anyway)".into() });
-        }
-        if v.causality == Causality::Output {
-            continue; // recorded already
-        }
-        side.extra_vrs.push(v.value_reference);
-        side.extra.push(0.0);
-        extra_channels[k].push(Channel {
-            name: name.clone(),
-            unit: v.unit.unwrap_or_default(),
-            data: Vec::new(),
-        });
+        cs.initialise(&plant_params, scenario.mode)?;
+        // Steps 2-4 at t = 0 (step 1: the plant's outputs were read on leaving initialisation).
+        cs.exchange();
+        cs.ctrl.write_inputs()?;
+        cs.ctrl.read_outputs()?;
+        cs.set_plant_inputs();
+        cs.plant.write_inputs()?;
+        Ok(cs)
     }
-
-    let (ctrl_params, plant_params) = effective_parameters(scenario);
-    for (k, v) in &ctrl_params {
-        ctrl.inst.set_by_name(k, *v)?;
-    }
-    for (k, v) in &plant_params {
-        plant.inst.set_by_name(k, *v)?;
-    }
-
-    let h = scenario.step;
-    let n = scenario.steps();
-    let stop = n as f64 * h;
-    for s in [&mut ctrl, &mut plant] {
-        s.inst.setup_experiment(0.0, Some(stop))?;
-        s.inst.enter_initialization_mode()?;
-    }
-    let demands = [&scenario.demands.shoulder, &scenario.demands.elbow];
-    let set_controller_inputs = |ctrl: &mut Side, plant: &Side, t: f64| {
-        for &(o, i) in &wiring.plant_to_controller {
-            ctrl.in_vals[i] = plant.real_out[o];
-        }
-        for &(i, j) in &wiring.demands {
-            ctrl.in_vals[i] = demands[j].angle(t);
-        }
-    };
 
     // Initialisation, controller first where it can be: the plant starts at rest at its
     // start angles, so the controller is initialised with those as its measured angles, and
     // its commands at t = 0 reach the plant before the plant computes its initial state (the
     // motor at the commanded speed; in VPVC the supply at the predicted pressure unless the
     // scenario sets `supply.pressure_start`). Neither FMU then starts with a jerk.
-    let start_angle = |o: usize| -> Option<f64> {
-        let vr = plant.real_out_vrs[o];
-        let name = &plant
-            .md()
-            .variables
+    fn initialise(&mut self, plant_params: &Parameters, mode: Mode) -> Result<()> {
+        let (ctrl, plant) = (&mut self.ctrl, &mut self.plant);
+        let start_angle = |o: usize| -> Option<f64> {
+            let key = format!(
+                "{}.angle_start",
+                plant.real_out_names[o].strip_suffix(".angle")?
+            );
+            plant_params
+                .iter()
+                .find(|(k, _)| *k == key)
+                .map(|(_, v)| *v)
+        };
+        let starts: Option<Vec<f64>> = self
+            .wiring
+            .plant_to_controller
             .iter()
-            .find(|v| v.value_reference == vr)?
-            .name;
-        let key = format!("{}.angle_start", name.strip_suffix(".angle")?);
-        plant_params
-            .iter()
-            .find(|(k, _)| *k == key)
-            .map(|(_, v)| *v)
-    };
-    let starts: Option<Vec<f64>> = wiring
-        .plant_to_controller
-        .iter()
-        .map(|&(o, _)| start_angle(o))
-        .collect();
-    if let Some(starts) = starts {
-        for (&(_, i), q) in wiring.plant_to_controller.iter().zip(starts) {
+            .map(|&(o, _)| start_angle(o))
+            .collect();
+        let Some(starts) = starts else {
+            // A wired plant output without a start parameter: the plant leaves first.
+            plant.inst.exit_initialization_mode()?;
+            plant.read_outputs()?;
+            self.exchange();
+            self.ctrl.write_inputs()?;
+            return self.ctrl.inst.exit_initialization_mode();
+        };
+        for (&(_, i), q) in self.wiring.plant_to_controller.iter().zip(starts) {
             ctrl.in_vals[i] = q;
         }
-        for &(i, j) in &wiring.demands {
-            ctrl.in_vals[i] = demands[j].angle(0.0);
+        for &(i, j) in &self.wiring.demands {
+            ctrl.in_vals[i] = self.demands[j].angle(0.0);
         }
         ctrl.write_inputs()?;
         ctrl.inst.exit_initialization_mode()?;
         ctrl.read_outputs()?;
-        for &(o, i) in &wiring.controller_to_plant {
+        for &(o, i) in &self.wiring.controller_to_plant {
             plant.in_vals[i] = ctrl.real_out[o];
         }
         plant.write_inputs()?;
         let sets_supply = plant_params
             .iter()
             .any(|(k, _)| k == "supply.pressure_start");
-        if scenario.mode == Mode::Vpvc
-            && !sets_supply
-            && plant.md().get("supply.pressure_start").is_some()
-        {
-            let predicted = ctrl
-                .md()
-                .get("supply_pressure_prediction")
-                .map(|v| v.value_reference);
-            if let Some(k) =
-                predicted.and_then(|vr| ctrl.real_out_vrs.iter().position(|&r| r == vr))
-            {
+        if mode == Mode::Vpvc && !sets_supply && plant.md().get("supply.pressure_start").is_some() {
+            if let Some(k) = ctrl.output_index("supply_pressure_prediction") {
                 plant
                     .inst
                     .set_by_name("supply.pressure_start", ctrl.real_out[k])?;
             }
         }
         plant.inst.exit_initialization_mode()?;
-        plant.read_outputs()?;
-    } else {
-        plant.inst.exit_initialization_mode()?;
-        plant.read_outputs()?;
-        set_controller_inputs(&mut ctrl, &plant, 0.0);
-        ctrl.write_inputs()?;
-        ctrl.inst.exit_initialization_mode()?;
+        plant.read_outputs()
     }
 
-    // Recording, preallocated for every point.
-    let mut channels: Vec<Channel> = ["shoulder", "elbow"]
-        .iter()
-        .map(|j| Channel {
-            name: format!("demand.{j}.angle"),
-            unit: "rad".into(),
-            data: Vec::with_capacity(n + 1),
-        })
-        .collect();
-    let c0 = channels.len();
-    channels.extend(ctrl.channels());
-    channels.extend(std::mem::take(&mut extra_channels[0]));
-    let p0 = channels.len();
-    channels.extend(plant.channels());
-    channels.extend(std::mem::take(&mut extra_channels[1]));
+    /// Step 2's values: the controller's measured angles <- the plant's outputs, its angle
+    /// demands <- the scenario's at the current point.
+    #[inline]
+    fn exchange(&mut self) {
+        let t = self.time();
+        for &(o, i) in &self.wiring.plant_to_controller {
+            self.ctrl.in_vals[i] = self.plant.real_out[o];
+        }
+        for &(i, j) in &self.wiring.demands {
+            let q = self.demands[j].angle(t);
+            self.demand_now[j] = q;
+            self.ctrl.in_vals[i] = q;
+        }
+    }
+
+    /// Step 4's values: the plant's inputs <- the controller's outputs.
+    #[inline]
+    fn set_plant_inputs(&mut self) {
+        for &(o, i) in &self.wiring.controller_to_plant {
+            self.plant.in_vals[i] = self.ctrl.real_out[o];
+        }
+    }
+
+    /// One communication step: fmi2DoStep on the controller then the plant from the current
+    /// point over `h` (step 6), then steps 1-4 at the next point. Allocates nothing unless
+    /// an FMU fails.
+    pub fn step(&mut self) -> Result<()> {
+        let t = self.time();
+        let t0 = Instant::now();
+        self.ctrl.inst.do_step(t, self.h)?;
+        let t1 = Instant::now();
+        self.plant.inst.do_step(t, self.h)?;
+        let t2 = Instant::now();
+        self.do_step_s[0] += (t1 - t0).as_secs_f64();
+        self.do_step_s[1] += (t2 - t1).as_secs_f64();
+        self.k += 1;
+        self.plant.read_outputs()?; // 1
+        self.exchange(); // 2
+        self.ctrl.write_inputs()?;
+        self.ctrl.read_outputs()?; // 3
+        self.set_plant_inputs(); // 4
+        self.plant.write_inputs()
+    }
+
+    /// The current communication point `k h`, s.
+    pub fn time(&self) -> f64 {
+        self.k as f64 * self.h
+    }
+
+    /// Communication steps done so far (`k`).
+    pub fn steps_done(&self) -> usize {
+        self.k
+    }
+
+    /// The scenario's number of communication steps (its duration over `h`). Stepping past
+    /// it runs past the stop time given to fmi2SetupExperiment, which an FMU may refuse.
+    pub fn steps(&self) -> usize {
+        self.n
+    }
+
+    /// The communication step `h`, s.
+    pub fn step_size(&self) -> f64 {
+        self.h
+    }
+
+    /// The demanded angle of joint `j` (0 shoulder, 1 elbow) at the current point, rad.
+    pub fn demand(&self, j: usize) -> f64 {
+        self.demand_now[j]
+    }
+
+    /// Every Real output of the controller at the current point, model-description order.
+    pub fn controller_outputs(&self) -> &[f64] {
+        &self.ctrl.real_out
+    }
+
+    /// Every Real output of the plant at the current point, model-description order.
+    pub fn plant_outputs(&self) -> &[f64] {
+        &self.plant.real_out
+    }
+
+    /// Names of [`CoSim::controller_outputs`], same order.
+    pub fn controller_output_names(&self) -> &[String] {
+        &self.ctrl.real_out_names
+    }
+
+    /// Names of [`CoSim::plant_outputs`], same order.
+    pub fn plant_output_names(&self) -> &[String] {
+        &self.plant.real_out_names
+    }
+
+    /// Index of a controller Real output in [`CoSim::controller_outputs`].
+    pub fn controller_index(&self, name: &str) -> Option<usize> {
+        self.ctrl.output_index(name)
+    }
+
+    /// Index of a plant Real output in [`CoSim::plant_outputs`].
+    pub fn plant_index(&self, name: &str) -> Option<usize> {
+        self.plant.output_index(name)
+    }
+
+    /// The recorded variables, with no data: `demand.<joint>.angle`, then the controller's
+    /// outputs (Real, then Integer) and extras, then the plant's; the order of `values`.
+    pub fn channels(&self) -> Vec<Channel> {
+        ["shoulder", "elbow"]
+            .iter()
+            .map(|j| Channel {
+                name: format!("demand.{j}.angle"),
+                unit: "rad".into(),
+                data: Vec::new(),
+            })
+            .chain(self.ctrl.channels())
+            .chain(self.plant.channels())
+            .collect()
+    }
+
+    /// Every recorded variable's value at the current point, in the order of `channels`.
+    #[inline]
+    pub fn values(&self) -> impl Iterator<Item = f64> + '_ {
+        self.demand_now
+            .iter()
+            .copied()
+            .chain(self.ctrl.values())
+            .chain(self.plant.values())
+    }
+
+    /// Wall time spent inside fmi2DoStep so far: (controller, plant), s.
+    pub fn do_step_seconds(&self) -> (f64, f64) {
+        (self.do_step_s[0], self.do_step_s[1])
+    }
+
+    /// What both FMUs logged since the last call (controller's first).
+    pub fn take_log(&self) -> Vec<String> {
+        let mut log = self.ctrl.inst.take_log();
+        log.extend(self.plant.inst.take_log());
+        log
+    }
+}
+
+/// Runs `scenario` with already loaded FMUs: a [`CoSim`], each communication point recorded.
+pub fn run_scenario_with(scenario: &Scenario, fmus: &Fmus, opts: &RunOptions) -> Result<RunResult> {
+    let mut cs = CoSim::with_debug_log(scenario, fmus, opts.fmu_debug_log)?;
+    let n = cs.steps();
+
+    // Recording, preallocated for every point: the loop does not allocate.
+    let mut channels = cs.channels();
     for c in &mut channels {
         c.data.reserve_exact(n + 1);
     }
     let mut time = Vec::with_capacity(n + 1);
 
-    let mut timing = StepTiming {
-        steps: n,
-        ..Default::default()
-    };
-    let start = Instant::now();
     const PROGRESS_EVERY: usize = 1000;
-    for k in 0..=n {
-        let t = k as f64 * h;
-        if k > 0 {
-            plant.read_outputs()?; // 1
+    let start = Instant::now();
+    loop {
+        time.push(cs.time()); // 5
+        for (c, v) in channels.iter_mut().zip(cs.values()) {
+            c.data.push(v);
         }
-        set_controller_inputs(&mut ctrl, &plant, t); // 2
-        ctrl.write_inputs()?;
-        ctrl.read_outputs()?; // 3
-        for &(o, i) in &wiring.controller_to_plant {
-            plant.in_vals[i] = ctrl.real_out[o];
-        }
-        plant.write_inputs()?; // 4
-
-        time.push(t); // 5
-        for (c, j) in channels[..c0].iter_mut().zip(0..) {
-            c.data.push(ctrl.in_vals[wiring.demands[j].0]);
-        }
-        ctrl.record_into(&mut channels[c0..p0]);
-        plant.record_into(&mut channels[p0..]);
-
-        if k == n {
+        if cs.steps_done() == n {
             break;
         }
-        let t0 = Instant::now(); // 6
-        ctrl.inst.do_step(t, h)?;
-        let t1 = Instant::now();
-        plant.inst.do_step(t, h)?;
-        let t2 = Instant::now();
-        timing.controller_do_step_s += (t1 - t0).as_secs_f64();
-        timing.plant_do_step_s += (t2 - t1).as_secs_f64();
-        if (k + 1) % PROGRESS_EVERY == 0 {
+        cs.step()?; // 6, then 1-4 at the next point
+        if cs.steps_done() % PROGRESS_EVERY == 0 {
             if let Some(p) = &opts.progress {
                 p.inc(PROGRESS_EVERY as u64);
             }
         }
     }
-    timing.loop_s = start.elapsed().as_secs_f64();
+    let (controller_do_step_s, plant_do_step_s) = cs.do_step_seconds();
+    let timing = StepTiming {
+        steps: n,
+        loop_s: start.elapsed().as_secs_f64(),
+        controller_do_step_s,
+        plant_do_step_s,
+    };
     if let Some(p) = &opts.progress {
         p.inc((n % PROGRESS_EVERY) as u64);
     }
 
-    let mut log = ctrl.inst.take_log();
-    log.extend(plant.inst.take_log());
+    let log = cs.take_log();
     let recording = Recording { time, channels };
     let metrics = metrics::run_metrics(scenario, &recording);
     Ok(RunResult {

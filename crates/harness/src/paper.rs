@@ -207,6 +207,8 @@ pub struct CampaignOptions {
     pub jobs: usize,
     /// Show a progress bar on stderr.
     pub progress: bool,
+    /// The FMUs' debug log categories on (`RunOptions::fmu_debug_log`).
+    pub fmu_debug_log: bool,
 }
 
 #[derive(Debug, Clone)]
@@ -236,6 +238,21 @@ pub fn run_many(
     jobs: usize,
     progress: bool,
 ) -> Result<Campaign> {
+    let opts = CampaignOptions {
+        jobs,
+        progress,
+        ..Default::default()
+    };
+    run_many_with(scenarios, fmus, &opts)
+}
+
+/// As [`run_many`], with every option of `opts` but its `fmu_dir` (`fmus` are loaded).
+pub fn run_many_with(
+    scenarios: &[Scenario],
+    fmus: &Fmus,
+    opts: &CampaignOptions,
+) -> Result<Campaign> {
+    let (jobs, progress) = (opts.jobs, opts.progress);
     let jobs = if jobs == 0 {
         std::thread::available_parallelism().map_or(1, |n| n.get())
     } else {
@@ -252,9 +269,10 @@ pub fn run_many(
         );
         b
     });
-    let opts = RunOptions {
+    let run_opts = RunOptions {
         fmu_dir: None,
         progress: bar.clone(),
+        fmu_debug_log: opts.fmu_debug_log,
     };
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)
@@ -264,7 +282,7 @@ pub fn run_many(
     let runs = pool.install(|| {
         scenarios
             .par_iter()
-            .map(|s| run_scenario_with(s, fmus, &opts))
+            .map(|s| run_scenario_with(s, fmus, &run_opts))
             .collect::<Result<Vec<_>>>()
     });
     if let Some(b) = bar {
@@ -285,7 +303,7 @@ pub fn campaign(opts: &CampaignOptions) -> Result<Campaign> {
         .clone()
         .unwrap_or_else(crate::cosim::default_fmu_dir);
     let fmus = Fmus::load(&dir)?;
-    run_many(&scenarios(), &fmus, opts.jobs, opts.progress)
+    run_many_with(&scenarios(), &fmus, opts)
 }
 
 #[cfg(test)]
