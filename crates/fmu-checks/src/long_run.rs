@@ -2,9 +2,8 @@
 //! window saw: mean powers, tracking error, angle and pressure extremes, the plant's energy
 //! balance and the process's RSS at its end. The drift checks compare windows.
 
-use crate::closed_loop::ClosedLoop;
 use crate::memory::rss_bytes;
-use harness::cosim::Fmus;
+use harness::cosim::{CoSim, Fmus};
 use harness::scenario::Scenario;
 use harness::Result;
 use std::fmt;
@@ -67,7 +66,7 @@ pub fn run(
     let mut s = scenario.clone();
     s.duration = startup + window * windows as f64;
     let wall = std::time::Instant::now();
-    let mut cl = ClosedLoop::new(&s, fmus, "long")?;
+    let mut cl = CoSim::new(&s, fmus)?;
     let idx = |n: &str| {
         cl.plant_index(n)
             .unwrap_or_else(|| panic!("arm_plant has no Real output {n}"))
@@ -97,7 +96,7 @@ pub fn run(
     let mut sums = [0.0f64; 3];
     let mut n = 0u64;
     loop {
-        let k = cl.steps_done();
+        let k = cl.steps_done() as u64;
         if let Some(bad) = first_non_finite(&cl) {
             out.non_finite = Some(bad);
             break;
@@ -134,7 +133,7 @@ pub fn run(
         }
         cl.step()?;
     }
-    out.steps = cl.steps_done();
+    out.steps = cl.steps_done() as u64;
     out.wall_s = wall.elapsed().as_secs_f64();
     Ok(out)
 }
@@ -177,7 +176,7 @@ fn close(
     w
 }
 
-fn first_non_finite(cl: &ClosedLoop) -> Option<(f64, String, f64)> {
+fn first_non_finite(cl: &CoSim) -> Option<(f64, String, f64)> {
     let find = |vals: &[f64], names: &[String], fmu: &str| {
         vals.iter()
             .position(|v| !v.is_finite())

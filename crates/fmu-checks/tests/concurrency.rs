@@ -1,8 +1,7 @@
 //! Many instances at once give bit-identical results to the same instances alone: through
 //! the packaged binaries, loaded once by the harness and shared by every thread.
 
-use fmu_checks::closed_loop::ClosedLoop;
-use harness::cosim::{run_scenario_with, Fmus, Recording, RunOptions};
+use harness::cosim::{run_scenario_with, CoSim, Fmus, Recording, RunOptions};
 use harness::paper;
 use harness::scenario::{Mode, Scenario};
 use std::sync::Barrier;
@@ -94,7 +93,7 @@ fn parallel_threads_give_the_results_of_one_after_the_other() {
 }
 
 /// Every output of both FMUs at every communication point, as bits.
-fn trace(cl: &ClosedLoop, out: &mut Vec<u64>) {
+fn trace(cl: &CoSim, out: &mut Vec<u64>) {
     out.extend(cl.plant_outputs().iter().map(|x| x.to_bits()));
     out.extend(cl.controller_outputs().iter().map(|x| x.to_bits()));
 }
@@ -107,7 +106,7 @@ fn interleaved_instances_in_one_thread_match_each_alone() {
     let alone: Vec<Vec<u64>> = scenarios
         .iter()
         .map(|s| {
-            let mut cl = ClosedLoop::new(s, &fmus, "alone").expect("init");
+            let mut cl = CoSim::new(s, &fmus).expect("init");
             let mut t = Vec::new();
             trace(&cl, &mut t);
             for _ in 0..steps {
@@ -119,9 +118,9 @@ fn interleaved_instances_in_one_thread_match_each_alone() {
         .collect();
     // Four controller and four plant instances of the same binaries, live together,
     // stepped round-robin one communication step at a time.
-    let mut loops: Vec<ClosedLoop> = scenarios
+    let mut loops: Vec<CoSim> = scenarios
         .iter()
-        .map(|s| ClosedLoop::new(s, &fmus, "interleaved").expect("init"))
+        .map(|s| CoSim::new(s, &fmus).expect("init"))
         .collect();
     let mut traces: Vec<Vec<u64>> = vec![Vec::new(); loops.len()];
     for (cl, t) in loops.iter().zip(&mut traces) {
