@@ -484,6 +484,12 @@ pub struct CoSim {
     do_step_s: [f64; 2],
 }
 
+// A campaign moves runs between threads: a CoSim must stay Send (Instance is).
+const _: fn() = || {
+    fn send<T: Send>() {}
+    send::<CoSim>();
+};
+
 impl CoSim {
     /// Both FMUs instantiated with loggingOn = fmi2False (errors and warnings are logged).
     pub fn new(scenario: &Scenario, fmus: &Fmus) -> Result<CoSim> {
