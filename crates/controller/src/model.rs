@@ -313,6 +313,59 @@ impl Controller {
 
     /// Every Real and Integer parameter within its declared range (the FMI layer refuses
     /// out-of-range values; this guards direct users of the rlib).
+    /// The demand filters' states (angle, velocity, acceleration per joint), e.g. for a tool
+    /// or test that edits a saved state.
+    pub fn demand_filters_mut(&mut self) -> &mut [DemandFilter; 2] {
+        &mut self.filters
+    }
+
+    /// Refuses discrete states that no sequence of inputs can produce (a restored FMU state
+    /// with them would step into overflowing predictions): filtered angles outside the
+    /// clamped joint range, filter derivatives beyond what any demand within that range can
+    /// give (bounded-input bounds of wc^3/(s+wc)^3: |velocity| <= 0.27 span wc and
+    /// |acceleration| <= 0.62 span wc^2; 10 span wc and 10 span wc^2 are allowed, so a state
+    /// saved before `demand_filter.bandwidth` was tuned down still restores), integrators
+    /// beyond their limit, a pressure memory beyond 10 kbar.
+    pub fn check_reachable(&self) -> Result<(), String> {
+        let wc = 2.0 * std::f64::consts::PI * self.params.filter_frequency;
+        for ((f, k), joint) in self
+            .filters
+            .iter()
+            .zip(kinematics())
+            .zip(["shoulder", "elbow"])
+        {
+            let (lo, hi) = k.angle_range;
+            let span = hi - lo;
+            let tol = 1e-9 * span;
+            let [q, qd, qdd] = f.z;
+            if q < lo - tol
+                || q > hi + tol
+                || qd.abs() > 2.0 * span * wc
+                || qdd.abs() > 2.0 * span * wc * wc
+            {
+                return Err(format!("{joint} demand filter state {:?} cannot be reached from the joint range {lo}..{hi} rad", f.z));
+            }
+        }
+        if self
+            .pi
+            .iter()
+            .any(|pi| pi.integral.abs() > crate::feedback::INTEGRAL_LIMIT)
+        {
+            return Err("a valve integrator is beyond its limit".into());
+        }
+        const PS_MAX: f64 = 1e9;
+        let r = &self.pressure_rate;
+        if !(0.0..=PS_MAX).contains(&r.previous_pressure)
+            || r.previous_rate.abs() > PS_MAX / self.params.sample_period
+        {
+            return Err(format!(
+                "supply pressure memory {} Pa, {} Pa/s is out of range",
+                r.previous_pressure, r.previous_rate
+            ));
+        }
+        Ok(())
+    }
+
     pub fn check_parameters(&self) -> Result<(), String> {
         for v in Self::variables() {
             if v.causality != model_description::Causality::Parameter {
@@ -378,12 +431,22 @@ impl CoSimModel for Controller {
     /// fuzzing fmi2DeSerializeFMUstate: NaN fields stepped into NaN outputs).
     fn check_state(&self) -> Result<(), String> {
         fmi_export::finite::all_finite(self)?;
-        self.check_parameters()
+        self.check_parameters()?;
+        self.check_reachable()
     }
 
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
         let end = t + h;
         let tol = self.tolerance();
+        // Every step leaves the next instant at or after its end, so a counter that lags the
+        // communication point by more than a sample comes only from an inconsistent restored
+        // state; catching up sample by sample could take hours.
+        if self.next_sample_time() < t - self.params.sample_period - tol {
+            return Err(format!(
+                "the sample counter (next instant t = {}) lags the communication point t = {t}: inconsistent FMU state",
+                self.next_sample_time()
+            ));
+        }
         while self.next_sample_time() < end - tol {
             self.sample();
         }

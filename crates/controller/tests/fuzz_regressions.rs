@@ -1,7 +1,9 @@
 //! Regressions from fuzzing fmi2DeSerializeFMUstate (fuzz/, target `state_controller`), driven
 //! through the exported C functions as a master would: a state with a NaN in an input or
 //! in the controller's memory, or a parameter no fmi2SetReal would accept, used to be
-//! accepted and then stepped into NaN outputs (`shoulder.force_prediction = NaN`).
+//! accepted and then stepped into NaN outputs (`shoulder.force_prediction = NaN`); so was a
+//! finite demand-filter state that no demand can produce (then `supply_pressure_prediction
+//! = inf`).
 
 use controller::Controller;
 use fmi_export::fmu_state::{decode, encode, Snapshot};
@@ -90,12 +92,41 @@ fn deserialized_states_with_non_finite_numbers_or_bad_parameters_are_refused() {
             edited(&bytes, |m| m.outputs.valve_command[1] = f64::NEG_INFINITY),
             edited(&bytes, |m| m.params.sample_period = -1e-3),
             edited(&bytes, |m| m.params.filter_frequency = f64::NAN),
+            // Finite but unreachable: a filter velocity of 1e300 rad/s squared to inf in the
+            // supply pressure prediction (fuzz artifact crash-0d43c602...).
+            edited(&bytes, |m| m.demand_filters_mut()[0].z[1] = 1e300),
+            edited(&bytes, |m| m.demand_filters_mut()[1].z[0] = 1e3),
+            edited(&bytes, |m| m.demand_filters_mut()[1].z[2] = -1e12),
         ];
         for (i, b) in bad.iter().enumerate() {
             assert_eq!(deserialize(c, b), ERROR, "corrupted state {i} accepted");
         }
         // The instance is unharmed and goes on stepping.
         assert_eq!(fmi2DoStep(c, 0.02, 1e-3, 1), OK);
+        fmi2FreeInstance(c);
+    }
+}
+
+/// A restored state whose clock is far ahead of the controller's sample counter used to make
+/// the next step catch up sample by sample, for hours (fuzz artifact timeout-037a81b2...).
+/// Now that step fails at once with a message.
+#[test]
+fn a_state_with_a_lagging_sample_counter_fails_its_step_quickly() {
+    unsafe {
+        let (c, bytes) = stepped_instance();
+        let mut snap: Snapshot<Controller> = decode(&bytes, model_guid::<Controller>()).unwrap();
+        snap.time = 1e9;
+        snap.last_successful_time = 1e9;
+        let bytes = encode(&snap, model_guid::<Controller>()).unwrap();
+        let mut s: fmi2FMUstate = null_mut();
+        assert_eq!(
+            fmi2DeSerializeFMUstate(c, bytes.as_ptr() as *const _, bytes.len(), &mut s),
+            OK
+        );
+        assert_eq!(fmi2SetFMUstate(c, s), OK);
+        // Without the check this call does not return for hours.
+        assert_eq!(fmi2DoStep(c, 1e9, 1e-3, 1), ERROR);
+        assert_eq!(fmi2FreeFMUstate(c, &mut s), OK);
         fmi2FreeInstance(c);
     }
 }
