@@ -91,7 +91,9 @@ fn deserialized_states_with_non_finite_numbers_or_bad_parameters_are_refused() {
             edited(&bytes, |p| p.params.max_step = -1.0825497381358928e276),
             edited(&bytes, |p| p.params.bulk_modulus = 0.0),
             // not an FMI variable, so only a deserialized state can carry it
-            edited(&bytes, |p| p.params.cylinder.stroke = -4.377816571791979e-57),
+            edited(&bytes, |p| {
+                p.params.cylinder.stroke = -4.377816571791979e-57
+            }),
         ];
         for (i, b) in bad.iter().enumerate() {
             assert_eq!(deserialize(c, b), ERROR, "corrupted state {i} accepted");
