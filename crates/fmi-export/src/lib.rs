@@ -12,6 +12,7 @@ pub mod instance;
 pub mod logger;
 mod model;
 pub mod state;
+pub mod testing;
 
 pub use fmi_sys::fmi2 as sys;
 pub use model::CoSimModel;

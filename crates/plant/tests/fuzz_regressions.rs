@@ -3,9 +3,9 @@
 //! vector, or a parameter no fmi2SetReal would accept, used to be accepted and then stepped
 //! into NaN outputs, or into a panic (`f64::clamp` with `solver.max_step < 0`).
 
-use fmi_export::fmu_state::{decode, encode, Snapshot};
 use fmi_export::instance::model_guid;
 use fmi_export::sys::*;
+use fmi_export::testing;
 use fmi_export::CoSimModel;
 use plant::Plant;
 use std::ffi::CString;
@@ -17,67 +17,17 @@ use __fmi2_exports::*;
 const OK: fmi2Status = fmi2Status_fmi2OK;
 const ERROR: fmi2Status = fmi2Status_fmi2Error;
 
-/// An initialised instance stepped for 20 ms with a valve command, and its state's bytes.
+/// An initialised instance stepped for 20 ms, and its state's bytes.
 unsafe fn stepped_instance() -> (fmi2Component, Vec<u8>) {
-    let cb = fmi2CallbackFunctions {
-        logger: None,
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: null_mut(),
-    };
-    let name = CString::new("regression").unwrap();
-    let guid = CString::new(model_guid::<Plant>()).unwrap();
-    let c = fmi2Instantiate(
-        name.as_ptr(),
-        fmi2Type_fmi2CoSimulation,
-        guid.as_ptr(),
-        null(),
-        &cb,
-        0,
-        0,
-    );
-    assert!(!c.is_null());
-    assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
-    assert_eq!(fmi2EnterInitializationMode(c), OK);
-    assert_eq!(fmi2ExitInitializationMode(c), OK);
-    let vr = Plant::variables()
-        .iter()
-        .position(|v| v.causality == fmi_export::model_description::Causality::Input)
-        .expect("an input") as u32;
-    assert_eq!(fmi2SetReal(c, &vr, 1, &0.3), OK);
-    for k in 0..20 {
-        assert_eq!(fmi2DoStep(c, k as f64 * 1e-3, 1e-3, 1), OK);
-    }
-    let mut s: fmi2FMUstate = null_mut();
-    assert_eq!(fmi2GetFMUstate(c, &mut s), OK);
-    let mut n = 0;
-    assert_eq!(fmi2SerializedFMUstateSize(c, s, &mut n), OK);
-    let mut bytes = vec![0u8; n];
-    assert_eq!(
-        fmi2SerializeFMUstate(c, s, bytes.as_mut_ptr() as *mut _, n),
-        OK
-    );
-    assert_eq!(fmi2FreeFMUstate(c, &mut s), OK);
-    (c, bytes)
+    testing::stepped_instance::<Plant>(0.3)
 }
 
-/// fmi2DeSerializeFMUstate of `bytes`; frees the state if one was made.
 unsafe fn deserialize(c: fmi2Component, bytes: &[u8]) -> fmi2Status {
-    let mut s: fmi2FMUstate = null_mut();
-    let st = fmi2DeSerializeFMUstate(c, bytes.as_ptr() as *const _, bytes.len(), &mut s);
-    if !s.is_null() {
-        assert_eq!(fmi2FreeFMUstate(c, &mut s), OK);
-    }
-    st
+    testing::deserialize::<Plant>(c, bytes)
 }
 
-/// The state's bytes after `edit` changed the decoded model (with a correct checksum, as
-/// the fuzzer's fixed-up mode makes them).
 fn edited(bytes: &[u8], edit: impl FnOnce(&mut Plant)) -> Vec<u8> {
-    let mut snap: Snapshot<Plant> = decode(bytes, model_guid::<Plant>()).unwrap();
-    edit(&mut snap.model);
-    encode(&snap, model_guid::<Plant>()).unwrap()
+    testing::edited::<Plant>(bytes, edit)
 }
 
 #[test]

@@ -1,0 +1,96 @@
+//! Helpers for tests that drive a model through the FMI functions as a master would (the
+//! generic functions of [`crate::ffi`], which the exported `fmi2*` functions call one to one).
+
+use crate::ffi;
+use crate::fmu_state::{decode, encode, Snapshot};
+use crate::instance::model_guid;
+use crate::sys::*;
+use crate::CoSimModel;
+use model_description::Causality;
+use std::ffi::CString;
+use std::ptr::{null, null_mut};
+
+const OK: fmi2Status = fmi2Status_fmi2OK;
+
+/// Callbacks without a logger (the layer then logs nothing).
+pub fn silent_callbacks() -> fmi2CallbackFunctions {
+    fmi2CallbackFunctions {
+        logger: None,
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: null_mut(),
+    }
+}
+
+/// An initialised instance of `M`, its first input set to `input`, stepped for 20 ms at
+/// 1 ms, and the bytes of its serialized state.
+///
+/// # Safety
+/// The component is live until the caller frees it with `ffi::free_instance::<M>`.
+pub unsafe fn stepped_instance<M: CoSimModel>(input: f64) -> (fmi2Component, Vec<u8>) {
+    let cb = Box::leak(Box::new(silent_callbacks()));
+    let name = CString::new("test").expect("no NUL");
+    let guid = CString::new(model_guid::<M>()).expect("no NUL");
+    let c = ffi::instantiate::<M>(
+        name.as_ptr(),
+        fmi2Type_fmi2CoSimulation,
+        guid.as_ptr(),
+        null(),
+        cb,
+        0,
+        0,
+    );
+    assert!(!c.is_null());
+    assert_eq!(ffi::setup_experiment::<M>(c, 0, 0.0, 0.0, 0, 0.0), OK);
+    assert_eq!(ffi::enter_initialization_mode::<M>(c), OK);
+    assert_eq!(ffi::exit_initialization_mode::<M>(c), OK);
+    let vr = M::variables()
+        .iter()
+        .position(|v| v.causality == Causality::Input)
+        .expect("an input") as u32;
+    assert_eq!(ffi::set_real::<M>(c, &vr, 1, &input), OK);
+    for k in 0..20 {
+        assert_eq!(ffi::do_step::<M>(c, k as f64 * 1e-3, 1e-3, 1), OK);
+    }
+    let mut s: fmi2FMUstate = null_mut();
+    assert_eq!(ffi::get_fmu_state::<M>(c, &mut s), OK);
+    let mut n = 0;
+    assert_eq!(ffi::serialized_fmu_state_size::<M>(c, s, &mut n), OK);
+    let mut bytes = vec![0u8; n];
+    assert_eq!(
+        ffi::serialize_fmu_state::<M>(c, s, bytes.as_mut_ptr() as *mut _, n),
+        OK
+    );
+    assert_eq!(ffi::free_fmu_state::<M>(c, &mut s), OK);
+    (c, bytes)
+}
+
+/// fmi2DeSerializeFMUstate of `bytes`; frees the state if one was made.
+///
+/// # Safety
+/// `c` is a live instance of `M`.
+pub unsafe fn deserialize<M: CoSimModel>(c: fmi2Component, bytes: &[u8]) -> fmi2Status {
+    let mut s: fmi2FMUstate = null_mut();
+    let st = ffi::deserialize_fmu_state::<M>(c, bytes.as_ptr() as *const _, bytes.len(), &mut s);
+    if !s.is_null() {
+        assert_eq!(ffi::free_fmu_state::<M>(c, &mut s), OK);
+    }
+    st
+}
+
+/// The state's bytes after `edit` changed the decoded snapshot, re-encoded with a correct
+/// header and checksum (as a fuzzer's fixed-up input is).
+pub fn edited_snapshot<M: CoSimModel>(
+    bytes: &[u8],
+    edit: impl FnOnce(&mut Snapshot<M>),
+) -> Vec<u8> {
+    let mut snap: Snapshot<M> = decode(bytes, model_guid::<M>()).expect("a valid state");
+    edit(&mut snap);
+    encode(&snap, model_guid::<M>()).expect("encodable")
+}
+
+/// [`edited_snapshot`] editing the model only.
+pub fn edited<M: CoSimModel>(bytes: &[u8], edit: impl FnOnce(&mut M)) -> Vec<u8> {
+    edited_snapshot::<M>(bytes, |s| edit(&mut s.model))
+}
