@@ -88,6 +88,14 @@ pub fn decode<M: for<'de> Deserialize<'de>>(
     if !extra.is_empty() {
         return Err("serialized FMU state payload has trailing bytes".into());
     }
+    // fmi2GetFMUstate cannot be called during an asynchronous step, so no saved state is in
+    // StepInProgress; restoring one would leave the instance where nothing is allowed.
+    if snap.state.bit() & crate::state::NOT_IN_PROGRESS == 0 {
+        return Err(format!(
+            "serialized FMU state is in state {:?}, in which no state can be saved",
+            snap.state
+        ));
+    }
     if !(snap.time.is_finite()
         && snap.start_time.is_finite()
         && snap.last_successful_time.is_finite())

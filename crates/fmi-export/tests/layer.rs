@@ -581,6 +581,41 @@ fn reset_restores_start_values() {
     unsafe { fmi2FreeInstance(c) };
 }
 
+/// Fuzzing (state_controller) found a snapshot whose FMI state was StepInProgress: accepted,
+/// it left the restored instance where every call is refused.
+#[test]
+fn a_state_saved_in_an_impossible_fmi_state_is_refused() {
+    let c = initialised("inprogress");
+    unsafe {
+        let bytes = {
+            let mut s: fmi2FMUstate = std::ptr::null_mut();
+            assert_eq!(fmi2GetFMUstate(c, &mut s), fmi2Status_fmi2OK);
+            let mut n = 0;
+            assert_eq!(fmi2SerializedFMUstateSize(c, s, &mut n), fmi2Status_fmi2OK);
+            let mut b = vec![0u8; n];
+            assert_eq!(
+                fmi2SerializeFMUstate(c, s, b.as_mut_ptr() as *mut fmi2Byte, n),
+                fmi2Status_fmi2OK
+            );
+            assert_eq!(fmi2FreeFMUstate(c, &mut s), fmi2Status_fmi2OK);
+            b
+        };
+        let bad = fmi_export::testing::edited_snapshot::<Lag>(&bytes, |s| {
+            s.state = fmi_export::state::State::StepInProgress
+        });
+        let mut s: fmi2FMUstate = std::ptr::null_mut();
+        assert_eq!(
+            fmi2DeSerializeFMUstate(c, bad.as_ptr() as *const fmi2Byte, bad.len(), &mut s),
+            fmi2Status_fmi2Error
+        );
+        assert!(s.is_null());
+        fmi2FreeInstance(c);
+    }
+    assert!(messages("inprogress")
+        .iter()
+        .any(|m| m.contains("StepInProgress")));
+}
+
 #[test]
 fn version_and_platform() {
     unsafe {
