@@ -15,21 +15,10 @@ pub const TARGETS: &[&str] = &[
     "state_plant",
 ];
 
-/// Targets with an open finding (README, Hardening): CI replays their seeds only, so that
-/// a known bug does not make every CI run a lottery; `cargo xtask fuzz` explores them.
-/// state_controller: states with non-variable controller parameters (hydraulic model
-/// constants such as c1, m2, i2) near zero are accepted and step into NaN outputs.
-pub const OPEN_FINDINGS: &[&str] = &["state_controller"];
-
-/// CI's smoke run: `seconds` per target, seeds only for those with open findings.
+/// CI's smoke run: `seconds` per target.
 pub fn smoke(seconds: u64) -> Result<()> {
     for t in TARGETS {
-        let s = if OPEN_FINDINGS.contains(t) {
-            0
-        } else {
-            seconds
-        };
-        fuzz(s, Some(t))?;
+        fuzz(seconds, Some(t))?;
     }
     Ok(())
 }
