@@ -208,6 +208,39 @@ pub fn evaluate(p: &Params, arm: &Arm, u: &Inputs, y: &[f64; N], dy: &mut [f64; 
     o
 }
 
+/// Largest pressure a restored state may hold, Pa (10 kbar: far above any relief setting,
+/// far below where `p^2` in the stored energy overflows).
+const P_MAX: f64 = 1e9;
+/// Largest joint rate and energy integral a restored state may hold.
+const QD_MAX: f64 = 1e3;
+const E_MAX: f64 = 1e30;
+
+impl Plant {
+    /// A restored state must be one the integrator can leave in range: what `project`
+    /// enforces after every step, plus bounds it does not need to enforce (pressures, joint
+    /// rates, energy integrals), whose overflow a fuzzed state reached (`energy.stored = inf`).
+    pub fn check_physical(&self) -> Result<(), String> {
+        use idx::*;
+        let mut y = self.y;
+        if project(&self.params, &mut y) {
+            return Err(
+                "the state vector is outside its physical range (spools, pressures, motor)".into(),
+            );
+        }
+        let pressures = [PA[0], PB[0], PA[1], PB[1], PS];
+        if pressures.iter().any(|&i| self.y[i] > P_MAX) {
+            return Err(format!("a pressure in the state exceeds {P_MAX} Pa"));
+        }
+        if QD.iter().any(|&i| self.y[i].abs() > QD_MAX) {
+            return Err(format!("a joint rate in the state exceeds {QD_MAX} rad/s"));
+        }
+        if self.y[E..].iter().any(|e| e.abs() > E_MAX) {
+            return Err(format!("an energy integral in the state exceeds {E_MAX} J"));
+        }
+        Ok(())
+    }
+}
+
 /// Puts a state back into its physical range; true if anything changed.
 fn project(p: &Params, y: &mut [f64; N]) -> bool {
     use idx::*;
@@ -466,7 +499,8 @@ impl fmi_export::CoSimModel for Plant {
     /// integrator would step from nonsense (found by fuzzing fmi2DeSerializeFMUstate).
     fn check_state(&self) -> Result<(), String> {
         fmi_export::finite::all_finite(self)?;
-        self.params.validate()
+        self.params.validate()?;
+        self.check_physical()
     }
 
     fn do_step(&mut self, _t: f64, h: f64) -> Result<(), String> {

@@ -44,6 +44,13 @@ fn deserialized_states_with_non_finite_numbers_or_bad_parameters_are_refused() {
             edited(&bytes, |p| {
                 p.params.cylinder.stroke = -4.377816571791979e-57
             }),
+            // Finite but out of range: p^2 in the stored energy overflowed to inf
+            // (fuzz artifact crash-b66034fd...), and the like.
+            edited(&bytes, |p| p.y[plant::model::idx::PS] = 1e200),
+            edited(&bytes, |p| p.y[plant::model::idx::PA[1]] = -1e9),
+            edited(&bytes, |p| p.y[plant::model::idx::X[0]] = 5.0),
+            edited(&bytes, |p| p.y[plant::model::idx::QD[0]] = 1e10),
+            edited(&bytes, |p| p.y[plant::model::idx::E] = 1e300),
         ];
         for (i, b) in bad.iter().enumerate() {
             assert_eq!(deserialize(c, b), ERROR, "corrupted state {i} accepted");
