@@ -51,6 +51,10 @@ fn deserialized_states_with_non_finite_numbers_or_bad_parameters_are_refused() {
             edited(&bytes, |p| p.y[plant::model::idx::X[0]] = 5.0),
             edited(&bytes, |p| p.y[plant::model::idx::QD[0]] = 1e10),
             edited(&bytes, |p| p.y[plant::model::idx::E] = 1e300),
+            // Parameters outside their declared ranges (crash-c6fa44eb...: a subnormal bulk
+            // modulus and valve constant and a leakage of 1e145 overflowed the stored energy).
+            edited(&bytes, |p| p.params.bulk_modulus = 1.891694738973495e-307),
+            edited(&bytes, |p| p.params.lands.leakage = 9.157760840617827e145),
         ];
         for (i, b) in bad.iter().enumerate() {
             assert_eq!(deserialize(c, b), ERROR, "corrupted state {i} accepted");
@@ -61,11 +65,10 @@ fn deserialized_states_with_non_finite_numbers_or_bad_parameters_are_refused() {
     }
 }
 
-/// solver.max_step has no declared minimum, so fmi2SetReal accepts 1e-300; the integrator's
+/// solver.max_step had no declared minimum, so fmi2SetReal accepted 1e-300; the integrator's
 /// step clamp then panicked in the first fmi2DoStep (caught: fmi2Error "internal error").
-/// Initialisation now refuses it.
 #[test]
-fn a_max_step_below_the_integrators_smallest_step_is_refused_at_initialisation() {
+fn a_max_step_below_the_integrators_smallest_step_is_refused() {
     unsafe {
         let cb = fmi2CallbackFunctions {
             logger: None,
@@ -89,10 +92,17 @@ fn a_max_step_below_the_integrators_smallest_step_is_refused_at_initialisation()
             .iter()
             .position(|v| v.name == "solver.max_step")
             .expect("solver.max_step") as u32;
-        assert_eq!(fmi2SetReal(c, &vr, 1, &5.3401772604173e-310), OK);
+        // Now refused where it is set: the declared range is 1 us..10 ms.
+        assert_eq!(fmi2SetReal(c, &vr, 1, &5.3401772604173e-310), ERROR);
         assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
         assert_eq!(fmi2EnterInitializationMode(c), OK);
-        assert_eq!(fmi2ExitInitializationMode(c), ERROR);
+        assert_eq!(fmi2ExitInitializationMode(c), OK);
+        // A restored state carrying it (only a forged one can) is refused too, by the
+        // layer's check of the declared ranges and by Params::validate.
+        let (d, bytes) = stepped_instance();
+        let bad = edited(&bytes, |p| p.params.max_step = 5.3401772604173e-310);
+        assert_eq!(deserialize(d, &bad), ERROR);
+        fmi2FreeInstance(d);
         fmi2FreeInstance(c);
     }
 }
