@@ -124,19 +124,9 @@ mod tests {
     use super::*;
     use std::f64::consts::PI;
 
+    /// The default drive (arm-parameters.md 1.1, 1.6).
     pub(crate) fn baldor() -> MotorParams {
-        MotorParams {
-            inertia: 5.64e-5 + 1.5e-5 + 5e-6,
-            kt: 0.82,
-            resistance: 5.92,
-            current_limit: 10.1,
-            bus_voltage: 320.0,
-            speed_max: 3000.0 * PI / 30.0,
-            kp: 0.0192,
-            ki: 0.965,
-            pump_viscous: 2e-4,
-            eta_hm: 0.9,
-        }
+        crate::params::Params::DEFAULT.motor
     }
 
     #[test]
