@@ -737,7 +737,7 @@ fn within_declared_ranges<M: CoSimModel>(m: &M) -> Result<(), String> {
         let ok = match &v.kind {
             Kind::Real(r) => {
                 let x = (r.get)(m);
-                x.is_finite() && !r.min.is_some_and(|lo| x < lo) && !r.max.is_some_and(|hi| x > hi)
+                x.is_finite() && r.min.is_none_or(|lo| x >= lo) && r.max.is_none_or(|hi| x <= hi)
             }
             Kind::Integer(i) => {
                 let x = (i.get)(m);
@@ -747,7 +747,7 @@ fn within_declared_ranges<M: CoSimModel>(m: &M) -> Result<(), String> {
                         .iter()
                         .any(|t| t.name == e && t.items.iter().any(|it| it.1 == x))
                 });
-                in_type && !i.min.is_some_and(|lo| x < lo) && !i.max.is_some_and(|hi| x > hi)
+                in_type && i.min.is_none_or(|lo| x >= lo) && i.max.is_none_or(|hi| x <= hi)
             }
             Kind::Boolean(_) => true,
         };
