@@ -345,6 +345,42 @@ pub fn report_md(c: &Campaign, s: &Summary) -> String {
         let _ = writeln!(w, "- {a}");
     }
 
+    // The controller's settings where the paper gives none, as the FMU declares them.
+    const CONTROLLER_CHOICES: &[&str] = &[
+        "sample_period",
+        "demand_filter.bandwidth",
+        "vpvc.supply_pressure_margin",
+        "vpvc.supply_pressure_floor",
+        "vpvc.supply_pressure_rate_time_constant",
+        "vpvc.rest_speed",
+        "model.leakage_coefficient",
+        "model.cylinder_damping",
+        "fpvc.motor_speed",
+    ];
+    let md = &c.fmus.controller.description;
+    let overridden = |n: &str| c.runs.iter().any(|r| r.scenario.controller.contains_key(n));
+    let _ = writeln!(w, "\nController settings the paper does not give (start values of `arm_controller.fmu`; its documentation says why):\n");
+    let _ = writeln!(
+        w,
+        "| parameter | value | unit | meaning |\n|---|---|---|---|"
+    );
+    for name in CONTROLLER_CHOICES {
+        if let Some(v) = md.get(name) {
+            let value = v.start.map(|x| format!("{x:?}")).unwrap_or_default();
+            let note = if overridden(name) {
+                " (a run overrides it)"
+            } else {
+                ""
+            };
+            let _ = writeln!(
+                w,
+                "| `{name}` | {value}{note} | {} | {} |",
+                v.unit.clone().unwrap_or_default(),
+                v.description
+            );
+        }
+    }
+
     let _ = writeln!(w, "\n## Runs\n");
     for r in &c.runs {
         let n = &r.scenario.name;
