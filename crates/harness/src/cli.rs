@@ -119,6 +119,7 @@ pub fn main_with(cli: Cli) -> Result<()> {
                 }
                 scenarios.retain(|s| only.contains(&s.name));
             }
+            report::clear_campaign_markers(&common.out)?;
             let fmus = load(&common)?;
             let c = run_many_with(&scenarios, &fmus, &campaign_options(&common))?;
             let s = report::write_campaign(&c, &common.out, common.csv_every)?;
@@ -152,6 +153,7 @@ pub fn main_with(cli: Cli) -> Result<()> {
                 .iter()
                 .map(|a| resolve(a))
                 .collect::<Result<Vec<_>>>()?;
+            report::clear_campaign_markers(&common.out)?;
             let fmus = load(&common)?;
             let c = run_many_with(&scenarios, &fmus, &campaign_options(&common))?;
             std::fs::create_dir_all(&common.out)

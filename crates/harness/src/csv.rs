@@ -7,11 +7,14 @@ use std::io::Write;
 use std::path::Path;
 
 /// Writes every `every`-th sample (1: all), and always the last one.
+/// The file appears only once complete (`output::write_file`).
 pub fn write_csv(rec: &Recording, path: &Path, every: usize) -> Result<()> {
-    let ctx = || path.display().to_string();
-    let f = std::fs::File::create(path).map_err(|e| Error::io(ctx(), e))?;
-    let mut w = std::io::BufWriter::new(f);
-    write_to(rec, &mut w, every).map_err(|e| Error::io(ctx(), e))
+    crate::output::write_file(path, |part| {
+        let ctx = || path.display().to_string();
+        let f = std::fs::File::create(part).map_err(|e| Error::io(ctx(), e))?;
+        let mut w = std::io::BufWriter::new(f);
+        write_to(rec, &mut w, every).map_err(|e| Error::io(ctx(), e))
+    })
 }
 
 pub fn write_to(rec: &Recording, w: &mut impl Write, every: usize) -> std::io::Result<()> {

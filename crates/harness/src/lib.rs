@@ -16,6 +16,7 @@ pub mod fmu;
 pub mod instance;
 mod log;
 pub mod metrics;
+pub mod output;
 pub mod paper;
 pub mod plot;
 pub mod report;

@@ -151,22 +151,43 @@ pub fn write_run(run: &RunResult, dir: &Path, csv_every: usize) -> Result<()> {
         &dir.join(format!("{}.csv", run.scenario.name)),
         csv_every,
     )?;
-    crate::plot::plot_run(run, &dir.join(format!("{}.png", run.scenario.name)))
+    crate::output::write_file(&dir.join(format!("{}.png", run.scenario.name)), |p| {
+        crate::plot::plot_run(run, p)
+    })
+}
+
+/// Removes an older campaign's `summary.json` and `report.md` from `dir`, so that they never
+/// stand beside the files of a new campaign that failed or is still being written.
+pub fn clear_campaign_markers(dir: &Path) -> Result<()> {
+    for stale in ["summary.json", "report.md"] {
+        match std::fs::remove_file(dir.join(stale)) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                return Err(Error::io(dir.join(stale).display().to_string(), e))
+            }
+            _ => {}
+        }
+    }
+    Ok(())
 }
 
 /// Writes every run's CSV and PNG, `summary.json` and `report.md` into `dir`.
 pub fn write_campaign(c: &Campaign, dir: &Path, csv_every: usize) -> Result<Summary> {
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir.display().to_string(), e))?;
+    clear_campaign_markers(dir)?;
     c.runs
         .par_iter()
         .map(|r| write_run(r, dir, csv_every))
         .collect::<Result<Vec<()>>>()?;
     let s = summary(c);
     let json = serde_json::to_string_pretty(&s).expect("the summary serialises");
-    let p = dir.join("summary.json");
-    std::fs::write(&p, json + "\n").map_err(|e| Error::io(p.display().to_string(), e))?;
-    let p = dir.join("report.md");
-    std::fs::write(&p, report_md(c, &s)).map_err(|e| Error::io(p.display().to_string(), e))?;
+    let text = |name: &str, body: String| {
+        crate::output::write_file(&dir.join(name), |p| {
+            std::fs::write(p, body).map_err(|e| Error::io(p.display().to_string(), e))
+        })
+    };
+    text("summary.json", json + "\n")?;
+    // Last: a report.md is the sign of a complete campaign.
+    text("report.md", report_md(c, &s))?;
     Ok(s)
 }
 
