@@ -218,7 +218,8 @@ const E_MAX: f64 = 1e30;
 impl Plant {
     /// A restored state must be one the integrator can leave in range: what `project`
     /// enforces after every step, plus bounds it does not need to enforce (pressures, joint
-    /// rates, energy integrals), whose overflow a fuzzed state reached (`energy.stored = inf`).
+    /// angles and rates, energy integrals), whose overflow fuzzed states reached
+    /// (`energy.stored = inf`, then NaN).
     pub fn check_physical(&self) -> Result<(), String> {
         use idx::*;
         let mut y = self.y;
@@ -230,6 +231,11 @@ impl Plant {
         let pressures = [PA[0], PB[0], PA[1], PB[1], PS];
         if pressures.iter().any(|&i| self.y[i] > P_MAX) {
             return Err(format!("a pressure in the state exceeds {P_MAX} Pa"));
+        }
+        if Q.iter()
+            .any(|&i| self.y[i].abs() > 2.0 * std::f64::consts::PI)
+        {
+            return Err("a joint angle in the state is beyond one turn".into());
         }
         if QD.iter().any(|&i| self.y[i].abs() > QD_MAX) {
             return Err(format!("a joint rate in the state exceeds {QD_MAX} rad/s"));

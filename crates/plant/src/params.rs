@@ -135,6 +135,13 @@ impl Params {
                 return Err(format!("{name} must be >= 0 and finite, got {v}"));
             }
         }
+        // Not an FMI variable (the mounting geometry fixes it); only a forged state changes it.
+        if self.cylinder.stroke > 1.0 {
+            return Err(format!(
+                "cylinder.stroke must be at most 1 m, got {}",
+                self.cylinder.stroke
+            ));
+        }
         if self.cylinder.ar >= self.cylinder.ap {
             return Err("cylinder.annulus_area must be below cylinder.piston_area".into());
         }

@@ -55,6 +55,14 @@ fn deserialized_states_with_non_finite_numbers_or_bad_parameters_are_refused() {
             // modulus and valve constant and a leakage of 1e145 overflowed the stored energy).
             edited(&bytes, |p| p.params.bulk_modulus = 1.891694738973495e-307),
             edited(&bytes, |p| p.params.lands.leakage = 9.157760840617827e145),
+            // crash-15f8b37b...: a stroke of 1e307 and a joint angle of -5e265 made the
+            // stored energy NaN.
+            edited(&bytes, |p| {
+                p.params.cylinder.stroke = 1.4381545078898528e307
+            }),
+            edited(&bytes, |p| {
+                p.y[plant::model::idx::Q[1]] = -4.6943883294995856e265
+            }),
         ];
         for (i, b) in bad.iter().enumerate() {
             assert_eq!(deserialize(c, b), ERROR, "corrupted state {i} accepted");
