@@ -15,12 +15,21 @@ pub const TARGETS: &[&str] = &[
     "state_plant",
 ];
 
-/// CI's smoke run: `seconds` per target.
-pub fn smoke(seconds: u64) -> Result<()> {
-    for t in TARGETS {
-        fuzz(seconds, Some(t))?;
-    }
-    Ok(())
+/// CI's smoke run: `runs` inputs per target from a fixed random seed, starting from a copy
+/// of the committed seeds, so it explores the same inputs every time: CI stays a test, not a
+/// lottery (`cargo xtask fuzz` is the exploring run).
+pub fn smoke(runs: u64, target: Option<&str>) -> Result<()> {
+    fuzz_with(Budget::Runs(runs), target)
+}
+
+/// How long each target runs.
+enum Budget {
+    /// Replay the committed seeds once.
+    Replay,
+    /// Explore for this many seconds, adding new inputs to fuzz/target/corpus/.
+    Seconds(u64),
+    /// Exactly this many inputs from seed 1, from a fresh copy of the seeds.
+    Runs(u64),
 }
 
 /// Installs cargo-fuzz if `cargo fuzz` does not run (CI machines start fresh).
@@ -48,6 +57,17 @@ fn cargo_fuzz() -> Result<Command> {
 /// Builds every target, then runs the chosen ones (all by default) for `seconds` each
 /// (0: only replay the seeds).
 pub fn fuzz(seconds: u64, target: Option<&str>) -> Result<()> {
+    fuzz_with(
+        if seconds == 0 {
+            Budget::Replay
+        } else {
+            Budget::Seconds(seconds)
+        },
+        target,
+    )
+}
+
+fn fuzz_with(budget: Budget, target: Option<&str>) -> Result<()> {
     let targets: Vec<&str> = match target {
         Some(t) if TARGETS.contains(&t) => vec![t],
         Some(t) => return Err(format!("unknown fuzz target {t} (known: {TARGETS:?})")),
@@ -63,14 +83,28 @@ pub fn fuzz(seconds: u64, target: Option<&str>) -> Result<()> {
         fs::create_dir_all(&seeds).map_err(|e| format!("{}: {e}", seeds.display()))?;
         let mut c = cargo_fuzz()?;
         c.args(["run", "--sanitizer", "none", t]);
-        if seconds == 0 {
-            // Replay the committed seeds once.
-            c.arg(&seeds).arg("--").arg("-runs=0");
-        } else {
-            c.arg(&work)
-                .arg(&seeds)
-                .arg("--")
-                .arg(format!("-max_total_time={seconds}"));
+        match budget {
+            Budget::Replay => {
+                c.arg(&seeds).arg("--").arg("-runs=0");
+            }
+            Budget::Seconds(s) => {
+                c.arg(&work)
+                    .arg(&seeds)
+                    .arg("--")
+                    .arg(format!("-max_total_time={s}"));
+            }
+            Budget::Runs(n) => {
+                let smoke = fuzz_dir.join("target").join("smoke").join(t);
+                let _ = fs::remove_dir_all(&smoke);
+                fs::create_dir_all(&smoke).map_err(|e| format!("{}: {e}", smoke.display()))?;
+                for f in fs::read_dir(&seeds).map_err(|e| e.to_string())?.flatten() {
+                    fs::copy(f.path(), smoke.join(f.file_name())).map_err(|e| e.to_string())?;
+                }
+                c.arg(&smoke)
+                    .arg("--")
+                    .arg("-seed=1")
+                    .arg(format!("-runs={n}"));
+            }
         }
         c
             // A step that hangs is a finding too.

@@ -46,6 +46,9 @@ enum Cmd {
         /// Only this target (calls_controller, calls_plant, state_controller, state_plant).
         #[arg(long)]
         target: Option<String>,
+        /// CI's deterministic smoke run instead: this many inputs per target from seed 1.
+        #[arg(long)]
+        smoke_runs: Option<u64>,
     },
     /// Package the FMUs and run the C master, a closed loop and FMU-state loops under valgrind.
     Valgrind,
@@ -68,7 +71,14 @@ fn main() {
         Cmd::Fmu => package().map(|_| ()),
         Cmd::Test { python_only } => test(python_only),
         Cmd::Paper { out, jobs } => paper(&out, jobs),
-        Cmd::Fuzz { seconds, target } => fuzz::fuzz(seconds, target.as_deref()),
+        Cmd::Fuzz {
+            seconds,
+            target,
+            smoke_runs,
+        } => match smoke_runs {
+            Some(n) => fuzz::smoke(n, target.as_deref()),
+            None => fuzz::fuzz(seconds, target.as_deref()),
+        },
         Cmd::Valgrind => valgrind::valgrind(),
     };
     if let Err(e) = r {
@@ -76,6 +86,9 @@ fn main() {
         std::process::exit(1);
     }
 }
+
+/// Inputs per fuzz target in CI (from a fixed seed: about 2-20 s each here).
+const SMOKE_RUNS: u64 = 100_000;
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -269,9 +282,9 @@ fn test(python_only: bool) -> Result<()> {
         t.args(["test", "--release", "--workspace"])
             .env("VPVC_FMU_DIR", target_dir().join("fmu"));
         run(&mut t)?;
-        // Quick hardening checks: the C master under valgrind, 20 s per fuzz target.
+        // Quick hardening checks: the C master under valgrind, a deterministic fuzz smoke run.
         valgrind::c_master()?;
-        fuzz::smoke(20)?;
+        fuzz::smoke(SMOKE_RUNS, None)?;
     }
     let harness_dir = harness_reference_runs()?;
     let python = python_env()?;

@@ -117,7 +117,18 @@ impl Dopri5 {
         let mut done = 0.0;
         let mut h = self.h.clamp(tol.h_min, tol.h_max);
         let mut rejected_last = false;
+        // A bound on the work of one call: normal runs take a few steps per millisecond, so
+        // only parameters or states far outside the design (a fuzzed state took hours) reach
+        // it, and the master gets an error instead of a hang.
+        let max_trials = 10_000 + (100.0 * (span / tol.h_max).ceil()).min(1e9) as usize;
+        let mut trials = 0usize;
         while done < span {
+            trials += 1;
+            if trials > max_trials {
+                return Err(format!(
+                    "integrator: more than {max_trials} steps for a communication step of {span} s (the system is too stiff for these parameters and this tolerance)"
+                ));
+            }
             let remaining = span - done;
             // land exactly on the communication point (avoid a sliver step after it)
             let last = h >= remaining * (1.0 - 1e-9);
