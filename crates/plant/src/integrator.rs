@@ -247,6 +247,29 @@ mod tests {
     }
 
     #[test]
+    fn a_hopelessly_stiff_system_fails_the_step_instead_of_hanging() {
+        // y' = -2e9 y is stable only for steps below ~1.6e-9 s: the solver would crawl
+        // through a millisecond in some 700 000 steps.
+        let mut s = Dopri5::default();
+        let mut y = [1.0];
+        let tol = Tolerance {
+            rtol: 1e-6,
+            nominal: &[1.0],
+            h_max: 1e-3,
+            h_min: 1e-9,
+        };
+        let e = s
+            .integrate(&mut y, 1e-3, &tol, |y, d| d[0] = -2e9 * y[0], |_| false)
+            .unwrap_err();
+        assert!(e.contains("more than"), "{e}");
+        assert!(
+            s.stats.evaluations < 200_000,
+            "{} evaluations",
+            s.stats.evaluations
+        );
+    }
+
+    #[test]
     fn stiff_linear_mode_stays_stable_over_a_long_span() {
         // lambda = -1.2e4 /s (the hose + relief mode) forced by a slow input: the step
         // must settle near the stability limit, not blow up.
