@@ -18,20 +18,21 @@ use crate::arm::Arm;
 use crate::integrator::rosenbrock::LinearlyImplicit;
 use crate::model::{idx, Inputs, N};
 use crate::params::Params;
-use nalgebra::{SMatrix, SVector, LU, U7};
+use nalgebra::{SMatrix, SVector, LU, U11};
 
-/// Size of the stiff block: the states `0..M` of [`idx`].
-pub const M: usize = idx::INTEG + 1;
+/// Size of the linearly implicit block: the states `0..M` of [`idx`], all but the energy
+/// integrals.
+pub const M: usize = idx::E;
 /// The spools' states, `0..SPOOLS`: nothing else enters their equations, so `J` is block
 /// lower triangular (spools, then pressures and motor).
 const SPOOLS: usize = 4;
-/// The pressures and the motor, `SPOOLS..M`.
+/// The pressures, the motor and the arm, `SPOOLS..M`.
 const P: usize = M - SPOOLS;
 
 /// The Rosenbrock-W method's linear algebra for the plant: `J` from [`stiff_block`],
-/// `d I - J` solved by blocks: each spool's 2 x 2 in closed form, then the 7 x 7 of the
-/// pressures and the motor (LU with partial pivoting, nalgebra, on the stack) with the
-/// spools' flows moved to the right-hand side.
+/// `d I - J` solved by blocks: each spool's 2 x 2 in closed form, then the 11 x 11 of the
+/// pressures, the motor and the arm (LU with partial pivoting, nalgebra, on the stack) with
+/// the spools' flows moved to the right-hand side.
 pub struct StiffSolver<'a> {
     params: &'a Params,
     arm: &'a Arm,
@@ -39,7 +40,7 @@ pub struct StiffSolver<'a> {
     j: SMatrix<f64, M, M>,
     /// Inverse of each spool's `d I - J` block (rows x, x').
     spool_inv: [[[f64; 2]; 2]; 2],
-    lu: Option<LU<f64, U7, U7>>,
+    lu: Option<LU<f64, U11, U11>>,
 }
 
 impl<'a> StiffSolver<'a> {
@@ -136,6 +137,8 @@ pub fn stiff_block(p: &Params, arm: &Arm, u: &Inputs, y: &[f64; N], j: &mut SMat
         j[(PS, W)] = s.displacement; // scaled below
     }
 
+    // partials of the joint torques by each joint's own pressures, angle and rate
+    let (mut tau_p, mut tau_q, mut tau_qd) = ([[0.0; 2]; 2], [0.0; 2], [0.0; 2]);
     for i in 0..2 {
         // spool: mirrors valve::spool_derivatives
         let sp = &p.spool;
@@ -190,10 +193,13 @@ pub fn stiff_block(p: &Params, arm: &Arm, u: &Inputs, y: &[f64; N], j: &mut SMat
 
         // chambers: mirrors cylinder::pressure_rate (no change below the floor while emptying)
         let c = &p.cylinders[i];
-        let q_i = [y[Q[0]], y[Q[1]]];
-        let xp = arm.mounts[i].extension(q_i[i]);
-        let vel = arm.mounts[i].dxp_dq(q_i[i]) * y[QD[i]];
+        let sh = &p.cylinder;
+        let dd = arm.mounts[i].dxp_dq(y[Q[i]]);
+        let xp = arm.mounts[i].extension(y[Q[i]]);
+        let vel = dd * y[QD[i]];
         let (va, vb) = c.chamber_volumes(xp);
+        // the chambers' volumes follow the rod inside the stroke only (clamped outside)
+        let dvol = if xp > 0.0 && xp < c.stroke() { dd } else { 0.0 };
         let ql = cp * (pa - pb);
         let qa = into_a - ql - c.ap * vel;
         let qb = into_b + ql + c.ar * vel;
@@ -203,6 +209,9 @@ pub fn stiff_block(p: &Params, arm: &Arm, u: &Inputs, y: &[f64; N], j: &mut SMat
             j[(PA[i], PS)] = k * (g_pa + cl);
             j[(PA[i], PA[i])] = k * (-g_pa - g_at - 2.0 * cl - cp);
             j[(PA[i], PB[i])] = k * cp;
+            // the rod's displacement flow and the volume's growth (dV_A = Ap dxp)
+            j[(PA[i], QD[i])] = -k * c.ap * dd;
+            j[(PA[i], Q[i])] = -k * qa * c.ap * dvol / va;
         }
         if !(y[PB[i]] <= floor && qb < 0.0) {
             let k = bulk / vb;
@@ -210,7 +219,35 @@ pub fn stiff_block(p: &Params, arm: &Arm, u: &Inputs, y: &[f64; N], j: &mut SMat
             j[(PB[i], PS)] = k * (g_pb + cl);
             j[(PB[i], PB[i])] = k * (-g_pb - g_bt - 2.0 * cl - cp);
             j[(PB[i], PA[i])] = k * cp;
+            j[(PB[i], QD[i])] = k * c.ar * dd;
+            j[(PB[i], Q[i])] = k * qb * c.ar * dvol / vb;
         }
+        // the joint torque tau_i = F_rod dxp/dq: mirrors Cylinder::hydraulic_force,
+        // CylinderParams::friction_force and end_stop_force
+        let coulomb_slope = if sh.coulomb > 0.0 {
+            let t = (vel / sh.coulomb_velocity).tanh();
+            sh.coulomb / sh.coulomb_velocity * (1.0 - t * t)
+        } else {
+            0.0
+        };
+        let (mut stop_dx, mut stop_dv) = (0.0, 0.0);
+        let stroke = c.stroke();
+        let pushing = if xp < 0.0 {
+            sh.stop_stiffness * (-xp) - sh.stop_damping * vel > 0.0
+        } else if xp > stroke {
+            sh.stop_stiffness * (xp - stroke) + sh.stop_damping * vel > 0.0
+        } else {
+            false
+        };
+        if pushing {
+            (stop_dx, stop_dv) = (-sh.stop_stiffness, -sh.stop_damping);
+        }
+        tau_p[i] = [
+            if y[PA[i]] > floor { c.ap * dd } else { 0.0 },
+            if y[PB[i]] > floor { -c.ar * dd } else { 0.0 },
+        ];
+        tau_q[i] = dd * dd * stop_dx;
+        tau_qd[i] = dd * dd * (stop_dv - sh.viscous - coulomb_slope);
         // the supply loses what the valve draws (unscaled here)
         j[(PS, X[i])] = -(dx_pos * r_pa - dx_neg * r_pb);
         j[(PS, PA[i])] = g_pa + cl;
@@ -259,6 +296,34 @@ pub fn stiff_block(p: &Params, arm: &Arm, u: &Inputs, y: &[f64; N], j: &mut SMat
     if !saturated {
         j[(INTEG, W)] = -m.ki;
     }
+
+    // arm: q'' = M(q)^-1 (tau - C(q, q') - G(q) + loads), mirrors Arm::accelerations. Kept:
+    // the rods' forces (pressures, friction, end stops) and the Coriolis terms; left out,
+    // slow beside them: how M, G, the loads and the mounts' lever arms turn with q.
+    let mm = arm.body.mass_matrix([y[Q[0]], y[Q[1]]]);
+    let det = mm[0][0] * mm[1][1] - mm[0][1] * mm[1][0];
+    let minv = [
+        [mm[1][1] / det, -mm[0][1] / det],
+        [-mm[1][0] / det, mm[0][0] / det],
+    ];
+    // dC/dq' of ArmParams::coriolis: C = (-s (q2'^2 + 2 q1' q2'), s q1'^2)
+    let b = &arm.body;
+    let sc = b.l1 * (b.m2 * b.c2 + b.m3 * b.l2) * y[Q[1]].sin();
+    let (qd0, qd1) = (y[QD[0]], y[QD[1]]);
+    let dc = [
+        [-2.0 * sc * qd1, -2.0 * sc * (qd1 + qd0)],
+        [2.0 * sc * qd0, 0.0],
+    ];
+    for k in 0..2 {
+        j[(Q[k], QD[k])] = 1.0;
+        for i in 0..2 {
+            let g = minv[k][i];
+            j[(QD[k], PA[i])] = g * tau_p[i][0];
+            j[(QD[k], PB[i])] = g * tau_p[i][1];
+            j[(QD[k], Q[i])] = g * tau_q[i];
+            j[(QD[k], QD[i])] = g * tau_qd[i] - (minv[k][0] * dc[0][i] + minv[k][1] * dc[1][i]);
+        }
+    }
 }
 
 #[cfg(test)]
@@ -270,7 +335,9 @@ mod tests {
     /// Central differences of `evaluate` over the stiff block.
     fn numeric(p: &Params, arm: &Arm, u: &Inputs, y: &[f64; N]) -> SMatrix<f64, M, M> {
         let mut j = SMatrix::<f64, M, M>::zeros();
-        let scale = [1e-6, 1e-4, 1e-6, 1e-4, 1.0, 1.0, 1.0, 1.0, 1.0, 1e-4, 1e-6];
+        let scale = [
+            1e-6, 1e-4, 1e-6, 1e-4, 1.0, 1.0, 1.0, 1.0, 1.0, 1e-4, 1e-6, 1e-7, 1e-7, 1e-7, 1e-7,
+        ];
         for c in 0..M {
             let (mut yp, mut ym) = (*y, *y);
             yp[c] += scale[c];
@@ -352,7 +419,8 @@ mod tests {
             for r in 0..M {
                 // entries relative to the row's largest
                 let row_max = (0..M).map(|c| n[(r, c)].abs()).fold(1e-300, f64::max);
-                for c in 0..M {
+                // the joint angles' columns are approximate by design (stiff terms only)
+                for c in (0..M).filter(|c| !idx::Q.contains(c)) {
                     let d = (a[(r, c)] - n[(r, c)]).abs();
                     assert!(
                         d <= 1e-5 * row_max,
@@ -361,6 +429,45 @@ mod tests {
                         n[(r, c)]
                     );
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn arm_partials_in_an_end_stop_and_at_creep_speed() {
+        // both rods 0.1 mm into their stops, creeping inside the Coulomb band: the stiff
+        // mechanical partials (stop spring and damper, tanh slope) are the whole story
+        let mut m = Plant::default();
+        m.initialise().unwrap();
+        let arm = m.arm();
+        let mut y = m.y;
+        let stroke = m.params.cylinders[1].stroke();
+        y[idx::Q[0]] = arm.mounts[0].angle_from_extension(-1e-4);
+        y[idx::Q[1]] = arm.mounts[1].angle_from_extension(stroke + 1e-4);
+        for i in 0..2 {
+            let dd = arm.mounts[i].dxp_dq(y[idx::Q[i]]);
+            // towards the stop, slower than the damper lets go
+            y[idx::QD[i]] = if i == 0 { -2e-4 } else { 2e-4 } / dd;
+        }
+        let mut a = SMatrix::<f64, M, M>::zeros();
+        stiff_block(&m.params, &arm, &m.inputs, &y, &mut a);
+        let n = numeric(&m.params, &arm, &m.inputs, &y);
+        for k in idx::QD {
+            for i in 0..2 {
+                let (c, q) = (idx::QD[i], idx::Q[i]);
+                assert!(
+                    (a[(k, c)] - n[(k, c)]).abs() <= 1e-5 * n[(k, c)].abs(),
+                    "J[{k},{c}] = {} analytic, {} numeric",
+                    a[(k, c)],
+                    n[(k, c)]
+                );
+                // the stop's spring dominates the angle's column (M, G, lever arms left out)
+                assert!(
+                    (a[(k, q)] - n[(k, q)]).abs() <= 0.02 * n[(k, q)].abs(),
+                    "J[{k},{q}] = {} analytic, {} numeric",
+                    a[(k, q)],
+                    n[(k, q)]
+                );
             }
         }
     }

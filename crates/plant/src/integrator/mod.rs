@@ -75,8 +75,14 @@ pub static METHOD_ITEMS: &[(&str, i32, &str)] = &[
 /// Most substeps the Rosenbrock method divides one communication step into: its smallest
 /// substep is the communication step / this.
 pub const MAX_SUBSTEPS: usize = 16;
-/// Most trial steps (accepted or rejected) of the Rosenbrock method per communication step.
+/// Most trial steps (accepted or rejected) of the Rosenbrock method per communication step
+/// of up to [`BUDGET_INTERVAL`]; a longer step gets this many per started interval.
 pub const MAX_TRIALS: usize = 2 * MAX_SUBSTEPS;
+/// The interval the work bound refers to, s: the 1 kHz rig's communication step. A step
+/// of `H` gets at most `MAX_TRIALS * ceil(H / BUDGET_INTERVAL)` trials, none shorter than
+/// `min(H, BUDGET_INTERVAL) / MAX_SUBSTEPS`: the work per simulated second is bounded
+/// whatever the communication step, and a long step is not integrated more coarsely.
+pub const BUDGET_INTERVAL: f64 = 1e-3;
 
 /// Counters of the integrator's work.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]

@@ -11,7 +11,7 @@
 //! and the error estimate is `sum_i e_i u_i`. For the explicit components (rows and columns
 //! of `J` taken as zero) `W` is the diagonal `1/(h gamma)`.
 
-use super::{Integrator, Tolerance, MAX_SUBSTEPS, MAX_TRIALS};
+use super::{Integrator, Tolerance, BUDGET_INTERVAL, MAX_SUBSTEPS, MAX_TRIALS};
 use nalgebra::{Const, DimMin, SMatrix, SVector, LU};
 
 /// The diagonal of ROS34PW2's gamma.
@@ -113,6 +113,14 @@ where
     }
 }
 
+/// Trial steps allowed for a call over `span`: [`MAX_TRIALS`] per started
+/// [`BUDGET_INTERVAL`] (a span a hair over a whole number of intervals does not start one).
+pub fn trial_budget(span: f64) -> usize {
+    let intervals = (span / BUDGET_INTERVAL * (1.0 - 1e-9)).ceil().max(1.0);
+    // saturating: a span beyond usize::MAX intervals is bounded by the substep floor anyway
+    MAX_TRIALS.saturating_mul(intervals as usize)
+}
+
 impl Integrator {
     /// Integrates the autonomous system `y' = f(y)` from `t` over `span` (> 0) with
     /// ROS34PW2. `w` gives an approximation of `df/dy` and its linear solves (any
@@ -129,7 +137,8 @@ impl Integrator {
         w: &mut impl LinearlyImplicit<N>,
         mut project: impl FnMut(&mut [f64; N]) -> bool,
     ) -> Result<(), String> {
-        let h_floor = (span / MAX_SUBSTEPS as f64).max(tol.h_min);
+        let h_floor = (span.min(BUDGET_INTERVAL) / MAX_SUBSTEPS as f64).max(tol.h_min);
+        let budget = trial_budget(span);
         let mut u = [[0.0; N]; 4];
         let mut f0 = [0.0; N];
         let mut fs = [0.0; N];
@@ -147,7 +156,7 @@ impl Integrator {
         let mut trials = 0usize;
         while done < span {
             let remaining = span - done;
-            let trials_left = MAX_TRIALS - trials;
+            let trials_left = budget - trials;
             trials += 1;
             // Out of budget for the rest at the smallest substep: finish in equal substeps,
             // each accepted (the bound on the work, by design).
@@ -415,6 +424,36 @@ mod tests {
         assert!(s.stats.forced > 0, "{:?}", s.stats);
         assert!(y[0].abs() < 1e-5, "{}", y[0]);
         assert!((y[2] - 1e-3).abs() < 1e-15);
+    }
+
+    #[test]
+    fn a_long_communication_step_is_not_integrated_more_coarsely() {
+        // the budget and the substep floor refer to BUDGET_INTERVAL, not to the call: ten
+        // 1 ms calls and one 10 ms call take the same steps on a smooth problem
+        assert_eq!(trial_budget(1e-3), MAX_TRIALS);
+        assert_eq!(trial_budget(1e-3 * (1.0 + 1e-12)), MAX_TRIALS);
+        assert_eq!(trial_budget(1e-2), 10 * MAX_TRIALS);
+        assert_eq!(trial_budget(1e-4), MAX_TRIALS);
+        let f = |y: &[f64; 3], d: &mut [f64; 3]| {
+            d[0] = -50.0 * (y[0] - (30.0 * y[2]).sin());
+            d[1] = 0.0;
+            d[2] = 1.0;
+        };
+        let run = |calls: usize| {
+            let mut s = Integrator::default();
+            let mut y = [0.0; 3];
+            let t = tol(1e-8, &[1.0, 0.0, 0.0], 1e-3);
+            let mut w =
+                DenseBlock::new(|_: &[f64; 3], j: &mut SMatrix<f64, 1, 1>| j[(0, 0)] = -50.0);
+            for _ in 0..calls {
+                s.rosenbrock(&mut y, 1e-2 / calls as f64, &t, f, &mut w, |_| false)
+                    .unwrap();
+            }
+            (y[0], s.stats)
+        };
+        let ((a, sa), (b, sb)) = (run(1), run(10));
+        assert_eq!(sa.forced + sb.forced, 0, "{sa:?} {sb:?}");
+        assert!((a - b).abs() < 1e-7, "{a} vs {b}");
     }
 
     #[test]
