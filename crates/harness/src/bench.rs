@@ -8,13 +8,11 @@ use crate::paper::{self, run_many_with, CampaignOptions};
 use crate::report;
 use std::fmt::Write;
 
-/// The solvers compared: a label and the plant parameters that select it.
+/// The solvers compared: a label and the plant parameters that select it (each at its
+/// default tolerance, `solver.tolerance` = 0).
 pub const SOLVERS: [(&str, &[(&str, f64)]); 2] = [
-    ("DP5, rtol 1e-6 (default)", &[]),
-    (
-        "ROS34PW2, rtol 1e-4",
-        &[("solver.method", 2.0), ("solver.tolerance", 1e-4)],
-    ),
+    ("ROS34PW2, rtol 1e-4 (default)", &[]),
+    ("DP5, rtol 1e-6 (reference)", &[("solver.method", 1.0)]),
 ];
 
 /// One row of the table.

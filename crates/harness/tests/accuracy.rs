@@ -1,5 +1,5 @@
 //! Issue 12's accuracy limits on a short scenario, on the packaged FMUs (`cargo xtask fmu`):
-//! ROS34PW2 at rtol 1e-4 (`solver.method` = 2) against DP5 at rtol 1e-9,
+//! the plant's default solver (ROS34PW2 at its rtol 1e-4) against DP5 at rtol 1e-9,
 //! Table 2's test 6 (the fastest motion) in both modes, 2 s start-up and 3 s of the test:
 //! every metric and the angle and supply-pressure trajectories at every communication point.
 
@@ -9,15 +9,13 @@ use harness::paper;
 use harness::scenario::Mode;
 
 #[test]
-fn ros34pw2_is_within_the_limits_of_dp5_at_1e_9() {
+fn the_default_solver_is_within_the_limits_of_dp5_at_1e_9() {
     let f = Fmus::load(&default_fmu_dir()).expect("the FMUs load (cargo xtask fmu)");
     let mut rows = Vec::new();
     for mode in [Mode::Fpvc, Mode::Vpvc] {
         let mut s = paper::sine_test(6, mode);
         s.duration = 5.0;
         let mut reference = s.clone();
-        s.plant.insert("solver.method".into(), 2.0);
-        s.plant.insert("solver.tolerance".into(), 1e-4);
         reference.plant.insert("solver.method".into(), 1.0);
         reference.plant.insert("solver.tolerance".into(), 1e-9);
         let run = |s| run_scenario_with(s, &f, &RunOptions::default()).unwrap();

@@ -391,11 +391,17 @@ impl Plant {
         }
     }
 
-    /// Relative tolerance in use: the parameter, tightened by the master's if it asked.
+    /// Relative tolerance in use: the parameter (0 = the method's own), tightened by the
+    /// master's if it asked.
     pub fn rtol(&self) -> f64 {
+        let own = if self.params.tolerance > 0.0 {
+            self.params.tolerance
+        } else {
+            self.params.method.default_tolerance()
+        };
         match self.master_tolerance {
-            Some(t) if t > 0.0 && t.is_finite() => self.params.tolerance.min(t).max(1e-12),
-            _ => self.params.tolerance,
+            Some(t) if t > 0.0 && t.is_finite() => own.min(t).max(1e-12),
+            _ => own,
         }
     }
 

@@ -33,7 +33,8 @@ pub struct Params {
     pub supply_pressure_start: f64,
     /// Initial joint angles, rad.
     pub angle_start: [f64; 2],
-    /// Relative tolerance of the integrator.
+    /// Relative tolerance of the integrator; 0 = the method's own
+    /// ([`Method::default_tolerance`]).
     pub tolerance: f64,
     /// Largest internal step, s.
     pub max_step: f64,
@@ -104,11 +105,10 @@ impl Params {
         // An FPVC run (relief at this setting) then starts in steady state.
         supply_pressure_start: rig::FPVC_SUPPLY_PRESSURE,
         angle_start: [-30.0 * PI / 180.0, 90.0 * PI / 180.0],
-        // DP5 at 1e-6 stays the default: ROS34PW2 (`solver.method` = 2, meant for a
-        // tolerance of 1e-4) fails three of the plant's checks yet (README, *Speed*).
-        tolerance: 1e-6,
+        // each method at its own tolerance: ROS34PW2 1e-4, DP5 (the reference) 1e-6
+        tolerance: 0.0,
         max_step: 1e-3,
-        method: Method::Dopri5,
+        method: Method::Rosenbrock,
     };
 
     /// The rules of the arm's geometry that involve more than two parameters (the

@@ -266,8 +266,8 @@ fn declare() -> Vec<V> {
             .unit("V", None).min(1.0).max(10000.0).access(field!(m.params.motor.losses.switching_reference_voltage)),
         param("drive.switching_frequency", "Inverter PWM frequency (assumed 10 kHz)")
             .unit("Hz", None).min(100.0).max(200000.0).access(field!(m.params.motor.losses.switching_frequency)),
-        param("solver.tolerance", "Relative tolerance of the internal error-controlled integrator (a master's tighter tolerance wins)")
-            .unit("1", None).min(1e-12).max(0.01).access(field!(m.params.tolerance)),
+        param("solver.tolerance", "Relative tolerance of the internal error-controlled integrator; 0 (the default) = the method's own: 1e-4 for ROS34PW2, 1e-6 for DP5 (a master's tighter tolerance wins)")
+            .unit("1", None).min(0.0).max(0.01).access(field!(m.params.tolerance)),
         param("solver.max_step", "Largest internal integration step")
             .unit("s", Some("ms")).min(1e-06).max(0.01).access(field!(m.params.max_step)),
         // ---- appended (issue 10), so that the earlier value references stay ---------------
@@ -354,7 +354,7 @@ fn declare() -> Vec<V> {
         param("elbow.cylinder.dead_volume", "Dead volume of each elbow cylinder chamber, hose included (HyQ pipeline, assumed)")
             .unit("m3", Some("cm3")).min(1e-08).max(0.01).access(field!(m.params.cylinders[1].dead_volume)),
         // ---- appended (issue 12) ------------------------------------------------------------
-        V::enumeration("solver.method", "Integration method: 1 = DP5 (explicit, the reference), 2 = ROS34PW2 (Rosenbrock-W, L-stable, bounded work per step)", "SolverMethod").fixed_parameter()
+        V::enumeration("solver.method", "Integration method: 2 = ROS34PW2 (the default; Rosenbrock-W, L-stable, bounded work per step), 1 = DP5 (explicit, the reference)", "SolverMethod").fixed_parameter()
             .min(1.0).max(2.0).get_int(|m| m.params.method as i32)
             .set_int(|m, x| if let Some(method) = Method::from_i32(x) { m.params.method = method }),
     ]

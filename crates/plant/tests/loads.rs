@@ -263,10 +263,11 @@ fn the_arm_balance_closes_with_the_external_work() {
     // Valves moving, the pump running, a time-varying hand force and joint torques:
     // actuator work + external work = friction + end stops + change of the arm's energy.
     // The residual is the integrators' error on the quadratures against the states. The
-    // Rosenbrock method treats the end stops (5e7 N/m) explicitly and never steps below
-    // 1/16 of the communication step (its work bound): while a stop is hit its steps sit
-    // at that floor, accepted above their error estimate, and the balance closes to about
-    // 6e-6 of the work involved whatever the tolerance; DP5 shrinks its step instead.
+    // Rosenbrock method (the default) treats the end stops (5e7 N/m) implicitly, so they are
+    // stable, but never steps below 1/16 ms (its work bound): across an impact's kink its
+    // steps sit at that floor, accepted above their error estimate, and the balance closes
+    // to about 7.5e-6 of the work involved whatever the tolerance; DP5 shrinks its step
+    // instead.
     for (method, tol, bound) in [
         (Method::Dopri5, 1e-6, 1e-6),
         (Method::Dopri5, 1e-9, 1e-6),

@@ -2,7 +2,7 @@
 
 use arm_model::ArmParams;
 use plant::cylinder::pressure_rate;
-use plant::integrator::{Integrator, Tolerance};
+use plant::integrator::{Integrator, Method, Tolerance};
 use plant::model::idx;
 use plant::orifice::turbulent_flow;
 use plant::{Params, Plant};
@@ -375,8 +375,9 @@ fn energy_balances_within_one_percent() {
 }
 
 /// The benchmark's open-loop sine test (shoulder 0.5 Hz, elbow 0.6 Hz, FPVC supply).
-fn sine_run(tol: f64, seconds: f64, comm: f64) -> Vec<[f64; 4]> {
+fn sine_run(method: Method, tol: f64, seconds: f64, comm: f64) -> Vec<[f64; 4]> {
     let mut p = fpvc_params();
+    p.method = method;
     p.tolerance = tol;
     p.angle_start = [-30f64.to_radians(), 100f64.to_radians()];
     let mut m = plant(p, [0.2, 0.2], 250.0);
@@ -412,15 +413,25 @@ fn max_diff(a: &[[f64; 4]], b: &[[f64; 4]], stride: usize) -> [f64; 4] {
 
 #[test]
 fn converged_tightening_the_tolerance_changes_little() {
-    // Bound: at the default tolerance (1e-6) the angles differ from a 1e-9 reference by
-    // less than 1e-6 rad and the pressures by less than 1e3 Pa (0.01 bar), over 3 s of the
-    // sine test with the relief flowing (measured: 5e-9 rad and 20 Pa).
-    let a = sine_run(1e-6, 3.0, 1e-3);
-    let b = sine_run(1e-9, 3.0, 1e-3);
+    // Bound: DP5 at its default tolerance (1e-6) differs from DP5 at 1e-9 by less than
+    // 1e-6 rad in the angles and 1e3 Pa (0.01 bar) in the pressures, over 3 s of the sine
+    // test with the relief flowing (measured: 5e-9 rad and 20 Pa).
+    let b = sine_run(Method::Dopri5, 1e-9, 3.0, 1e-3);
+    let a = sine_run(Method::Dopri5, 0.0, 3.0, 1e-3);
     let d = max_diff(&a, &b, 1);
-    eprintln!("tolerance 1e-6 vs 1e-9: {d:?}");
+    eprintln!("DP5 at its default tolerance vs 1e-9: {d:?}");
     assert!(d[0] < 1e-6 && d[1] < 1e-6, "{d:?}");
     assert!(d[2] < 1e3 && d[3] < 1e3, "{d:?}");
+    // The default solver (ROS34PW2 at its 1e-4) within issue 12's trajectory limits of the
+    // reference: 0.01 deg and 0.05 bar (5e3 Pa; measured: 1e-6 rad and 25 Pa).
+    let a = sine_run(Method::Rosenbrock, 0.0, 3.0, 1e-3);
+    let d = max_diff(&a, &b, 1);
+    eprintln!("ROS34PW2 at its default tolerance vs DP5 at 1e-9: {d:?}");
+    assert!(
+        d[0] < 0.01f64.to_radians() && d[1] < 0.01f64.to_radians(),
+        "{d:?}"
+    );
+    assert!(d[2] < 5e3 && d[3] < 5e3, "{d:?}");
 }
 
 #[test]

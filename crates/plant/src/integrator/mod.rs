@@ -44,11 +44,20 @@ use serde::{Deserialize, Serialize};
 pub enum Method {
     /// Dormand-Prince 5(4), explicit, error-controlled: the reference.
     Dopri5 = 1,
-    /// ROS34PW2, linearly implicit in the hydraulic states, bounded work per step.
+    /// ROS34PW2, linearly implicit in the physical states, bounded work per step: the default.
     Rosenbrock = 2,
 }
 
 impl Method {
+    /// The relative tolerance `solver.tolerance` = 0 (the default) stands for: what each
+    /// method was measured at against DP5 at 1e-9 (README, *Speed*).
+    pub fn default_tolerance(self) -> f64 {
+        match self {
+            Method::Dopri5 => 1e-6,
+            Method::Rosenbrock => 1e-4,
+        }
+    }
+
     pub fn from_i32(v: i32) -> Option<Method> {
         match v {
             1 => Some(Method::Dopri5),
@@ -63,12 +72,12 @@ pub static METHOD_ITEMS: &[(&str, i32, &str)] = &[
     (
         "DP5",
         1,
-        "Dormand-Prince 5(4), explicit, error-controlled (the reference; its step sits at the stiff modes' stability limit)",
+        "Dormand-Prince 5(4), explicit, error-controlled, default tolerance 1e-6 (the reference; its step sits at the stiff modes' stability limit)",
     ),
     (
         "ROS34PW2",
         2,
-        "Rosenbrock-W 3(2), L-stable, linearly implicit in the hydraulic states, at most 32 trial steps per communication step",
+        "The default: Rosenbrock-W 3(2), L-stable, linearly implicit in all 15 physical states, default tolerance 1e-4, at most 32 trial steps per millisecond of the communication step",
     ),
 ];
 
