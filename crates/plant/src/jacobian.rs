@@ -19,6 +19,7 @@ use crate::integrator::rosenbrock::LinearlyImplicit;
 use crate::model::{idx, Inputs, N};
 use crate::params::Params;
 use nalgebra::{SMatrix, SVector, LU, U11};
+use serde::{Deserialize, Serialize};
 
 /// Size of the linearly implicit block: the states `0..M` of [`idx`], all but the energy
 /// integrals.
@@ -29,48 +30,97 @@ const SPOOLS: usize = 4;
 /// The pressures, the motor and the arm, `SPOOLS..M`.
 const P: usize = M - SPOOLS;
 
-/// The Rosenbrock-W method's linear algebra for the plant: `J` from [`stiff_block`],
-/// `d I - J` solved by blocks: each spool's 2 x 2 in closed form, then the 11 x 11 of the
-/// pressures, the motor and the arm (LU with partial pivoting, nalgebra, on the stack) with
-/// the spools' flows moved to the right-hand side.
-pub struct StiffSolver<'a> {
-    params: &'a Params,
-    arm: &'a Arm,
-    inputs: &'a Inputs,
-    j: SMatrix<f64, M, M>,
+/// The Jacobian in use and how many accepted steps it has served: part of the model state
+/// (serialized with it), so that a restored state continues bit for bit.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct JacobianMemo {
+    #[serde(with = "matrix_serde")]
+    pub j: SMatrix<f64, M, M>,
+    /// None before the first evaluation.
+    pub age: Option<u32>,
+}
+
+impl Default for JacobianMemo {
+    fn default() -> Self {
+        JacobianMemo {
+            j: SMatrix::zeros(),
+            age: None,
+        }
+    }
+}
+
+/// The factorisation of `d I - J` for the memo's `J` and one `d`. Not serialized: after a
+/// restore it is factorised again, to the same bits, from the same `J` and `d`.
+#[derive(Clone, Debug, Default)]
+pub struct Factors {
+    /// The `d` factorised; None: none (or not of the memo's current `J`).
+    d: Option<f64>,
+    invertible: bool,
     /// Inverse of each spool's `d I - J` block (rows x, x').
     spool_inv: [[[f64; 2]; 2]; 2],
     lu: Option<LU<f64, U11, U11>>,
 }
 
+/// The Rosenbrock-W method's linear algebra for the plant: `J` from [`stiff_block`],
+/// `d I - J` solved by blocks: each spool's 2 x 2 in closed form, then the 11 x 11 of the
+/// pressures, the motor and the arm (LU with partial pivoting, nalgebra, on the stack) with
+/// the spools' flows moved to the right-hand side. `J` and the factors live in the plant
+/// between doSteps.
+pub struct StiffSolver<'a> {
+    params: &'a Params,
+    arm: &'a Arm,
+    inputs: &'a Inputs,
+    memo: &'a mut JacobianMemo,
+    factors: &'a mut Factors,
+}
+
 impl<'a> StiffSolver<'a> {
-    pub fn new(params: &'a Params, arm: &'a Arm, inputs: &'a Inputs) -> Self {
+    pub fn new(
+        params: &'a Params,
+        arm: &'a Arm,
+        inputs: &'a Inputs,
+        memo: &'a mut JacobianMemo,
+        factors: &'a mut Factors,
+    ) -> Self {
         StiffSolver {
             params,
             arm,
             inputs,
-            j: SMatrix::zeros(),
-            spool_inv: [[[0.0; 2]; 2]; 2],
-            lu: None,
+            memo,
+            factors,
         }
     }
 }
 
 impl LinearlyImplicit<N> for StiffSolver<'_> {
     fn jacobian(&mut self, y: &[f64; N]) {
-        stiff_block(self.params, self.arm, self.inputs, y, &mut self.j);
+        stiff_block(self.params, self.arm, self.inputs, y, &mut self.memo.j);
+        self.memo.age = Some(0);
+        self.factors.d = None;
     }
 
-    fn factor(&mut self, d: f64) -> bool {
+    fn age(&self) -> Option<u32> {
+        self.memo.age
+    }
+
+    fn aged(&mut self) {
+        self.memo.age = self.memo.age.map(|a| a.saturating_add(1));
+    }
+
+    fn factor(&mut self, d: f64) -> (bool, bool) {
         use idx::{X, XD};
-        let j = &self.j;
+        let f = &mut *self.factors;
+        if f.d == Some(d) {
+            return (f.invertible, false);
+        }
+        let j = &self.memo.j;
         let mut ok = true;
         for i in 0..2 {
             let (a, b) = (d - j[(X[i], X[i])], -j[(X[i], XD[i])]);
             let (c, e) = (-j[(XD[i], X[i])], d - j[(XD[i], XD[i])]);
             let det = a * e - b * c;
             ok &= det != 0.0 && det.is_finite();
-            self.spool_inv[i] = [[e / det, -b / det], [-c / det, a / det]];
+            f.spool_inv[i] = [[e / det, -b / det], [-c / det, a / det]];
         }
         let w = SMatrix::<f64, P, P>::from_fn(|r, c| {
             let diag = if r == c { d } else { 0.0 };
@@ -78,33 +128,54 @@ impl LinearlyImplicit<N> for StiffSolver<'_> {
         });
         let lu = w.lu();
         ok &= lu.is_invertible();
-        self.lu = Some(lu);
-        ok
+        f.lu = Some(lu);
+        f.d = Some(d);
+        f.invertible = ok;
+        (ok, true)
     }
 
     fn solve(&self, d: f64, r: &mut [f64; N]) {
         use idx::{X, XD};
+        let f = &*self.factors;
         for i in 0..2 {
             let (rx, rv) = (r[X[i]], r[XD[i]]);
-            let m = &self.spool_inv[i];
+            let m = &f.spool_inv[i];
             r[X[i]] = m[0][0] * rx + m[0][1] * rv;
             r[XD[i]] = m[1][0] * rx + m[1][1] * rv;
         }
+        let j = &self.memo.j;
         let mut b = SVector::<f64, P>::from_fn(|k, _| {
             let row = SPOOLS + k;
             let mut v = r[row];
             for (c, rc) in r[..SPOOLS].iter().enumerate() {
-                v += self.j[(row, c)] * rc;
+                v += j[(row, c)] * rc;
             }
             v
         });
-        if let Some(lu) = &self.lu {
+        if let Some(lu) = &f.lu {
             lu.solve_mut(&mut b);
         }
         r[SPOOLS..M].copy_from_slice(b.as_slice());
         for v in &mut r[M..] {
             *v /= d;
         }
+    }
+}
+
+/// The memo's matrix in the serialized state: rows of numbers.
+mod matrix_serde {
+    use super::M;
+    use nalgebra::SMatrix;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer>(m: &SMatrix<f64, M, M>, s: S) -> Result<S::Ok, S::Error> {
+        let rows: [[f64; M]; M] = std::array::from_fn(|r| std::array::from_fn(|c| m[(r, c)]));
+        rows.serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<SMatrix<f64, M, M>, D::Error> {
+        let rows = <[[f64; M]; M]>::deserialize(d)?;
+        Ok(SMatrix::from_fn(|r, c| rows[r][c]))
     }
 }
 
@@ -362,17 +433,19 @@ mod tests {
         let mut y = m.y;
         y[idx::X[0]] = 0.3;
         y[idx::X[1]] = -0.2;
-        let mut s = StiffSolver::new(&m.params, &arm, &m.inputs);
+        let (mut memo, mut factors) = (JacobianMemo::default(), Factors::default());
+        let mut s = StiffSolver::new(&m.params, &arm, &m.inputs, &mut memo, &mut factors);
         s.jacobian(&y);
         let d = 1.0 / (1e-3 * 0.4358);
-        assert!(s.factor(d));
+        assert_eq!(s.factor(d), (true, true));
+        assert_eq!(s.factor(d), (true, false), "the same J and d: kept");
         let mut r = [0.0; N];
         for (k, v) in r.iter_mut().enumerate() {
             *v = (k as f64 * 0.37).sin() * 10f64.powi(k as i32 % 5);
         }
         let mut u = r;
         s.solve(d, &mut u);
-        let w = SMatrix::<f64, M, M>::identity() * d - s.j;
+        let w = SMatrix::<f64, M, M>::identity() * d - s.memo.j;
         let dense = w
             .lu()
             .solve(&SVector::<f64, M>::from_column_slice(&r[..M]))

@@ -6,7 +6,7 @@ use crate::cylinder::pressure_rate;
 use crate::drive_losses::LossTerms;
 use crate::energy::{compression_energy, EnergyTerms, N_ENERGY};
 use crate::integrator::{Integrator, Method, Tolerance};
-use crate::jacobian::StiffSolver;
+use crate::jacobian::{Factors, JacobianMemo, StiffSolver};
 use crate::params::Params;
 use crate::valve::{project_spool, spool_derivatives, valve_flows, LandParams};
 use serde::{Deserialize, Serialize};
@@ -103,6 +103,11 @@ pub struct Plant {
     /// The state vector (layout in [`idx`]).
     pub y: [f64; N],
     pub solver: Integrator,
+    /// The Rosenbrock method's Jacobian, kept across steps.
+    pub jacobian: JacobianMemo,
+    /// Its factorisation (derived from it: not serialized).
+    #[serde(skip)]
+    factors: Factors,
     pub out: Outputs,
     /// Tolerance the master asked for in setupExperiment, if any.
     master_tolerance: Option<f64>,
@@ -374,6 +379,8 @@ impl Plant {
             inputs: Inputs::default(),
             y: [0.0; N],
             solver: Integrator::default(),
+            jacobian: JacobianMemo::default(),
+            factors: Factors::default(),
             out: Outputs::default(),
             master_tolerance: None,
             supply_energy_start: 0.0,
@@ -442,6 +449,8 @@ impl Plant {
         self.supply_energy_start = compression_energy(p.supply.hose_volume, p.bulk_modulus, ps);
         self.arm_energy_start = arm.energy(q0, [0.0; 2]);
         self.solver = Integrator::default();
+        self.jacobian = JacobianMemo::default();
+        self.factors = Factors::default();
         self.update_outputs();
         Ok(())
     }
@@ -532,7 +541,7 @@ impl Plant {
                 h,
                 &tol,
                 f,
-                &mut StiffSolver::new(&p, &arm, &u),
+                &mut StiffSolver::new(&p, &arm, &u, &mut self.jacobian, &mut self.factors),
                 |y| project(&p, y),
             )?,
         }

@@ -87,6 +87,11 @@ pub const MAX_SUBSTEPS: usize = 16;
 /// Most trial steps (accepted or rejected) of the Rosenbrock method per communication step
 /// of up to [`BUDGET_INTERVAL`]; a longer step gets this many per started interval.
 pub const MAX_TRIALS: usize = 2 * MAX_SUBSTEPS;
+/// Accepted Rosenbrock steps one Jacobian serves before it is evaluated again (and
+/// after any rejection it is): the W-method keeps its order with a stale Jacobian, and
+/// with the step size unchanged (1 ms, `solver.max_step`, through most of a run) the
+/// LU factorisation is kept too.
+pub const JACOBIAN_REUSE: u32 = 4;
 /// The interval the work bound refers to, s: the 1 kHz rig's communication step. A step
 /// of `H` gets at most `MAX_TRIALS * ceil(H / BUDGET_INTERVAL)` trials, none shorter than
 /// `min(H, BUDGET_INTERVAL) / MAX_SUBSTEPS`: the work per simulated second is bounded
@@ -102,8 +107,10 @@ pub struct Stats {
     /// Rosenbrock steps accepted above their error estimate's tolerance: at the smallest
     /// substep, or because the work bound of the communication step was reached.
     pub forced: u64,
-    /// Jacobians evaluated (and LU factorisations: one per trial step).
+    /// Jacobians evaluated.
     pub jacobians: u64,
+    /// LU factorisations of `I/(h gamma) - J` (a new `J` or a new step size).
+    pub factorizations: u64,
 }
 
 /// Step-size memory of the integrator (part of the model state).

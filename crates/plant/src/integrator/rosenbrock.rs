@@ -11,7 +11,7 @@
 //! and the error estimate is `sum_i e_i u_i`. For the explicit components (rows and columns
 //! of `J` taken as zero) `W` is the diagonal `1/(h gamma)`.
 
-use super::{Integrator, Tolerance, BUDGET_INTERVAL, MAX_SUBSTEPS, MAX_TRIALS};
+use super::{Integrator, Tolerance, BUDGET_INTERVAL, JACOBIAN_REUSE, MAX_SUBSTEPS, MAX_TRIALS};
 use nalgebra::{Const, DimMin, SMatrix, SVector, LU};
 
 /// The diagonal of ROS34PW2's gamma.
@@ -48,12 +48,18 @@ const E_ERR: [f64; 4] = [
 
 /// The linear algebra of a Rosenbrock-W step: an approximation `J` of `df/dy` and
 /// solutions of `(d I - J) u = r`. Components outside the approximation's stiff block have
-/// zero rows and columns in `J`, so for them `u = r / d`.
+/// zero rows and columns in `J`, so for them `u = r / d`. `J` and its factorisation are
+/// kept between steps (and calls): the integrator says when to evaluate `J` again.
 pub trait LinearlyImplicit<const N: usize> {
-    /// Evaluates the approximation of `df/dy` at `y`.
+    /// Evaluates the approximation of `df/dy` at `y` (its age is then 0).
     fn jacobian(&mut self, y: &[f64; N]);
-    /// Factorises `d I - J`; false if it is singular.
-    fn factor(&mut self, d: f64) -> bool;
+    /// Accepted steps taken with the current `J`; None if there is none yet.
+    fn age(&self) -> Option<u32>;
+    /// One more step accepted with the current `J`.
+    fn aged(&mut self);
+    /// Factorises `d I - J`, or keeps the factorisation of the same `J` and `d`. Returns
+    /// (invertible, newly factorised).
+    fn factor(&mut self, d: f64) -> (bool, bool);
     /// Overwrites `r` with the solution `u` of `(d I - J) u = r` (after [`Self::factor`]
     /// with the same `d`).
     fn solve(&self, d: f64, r: &mut [f64; N]);
@@ -67,7 +73,8 @@ where
 {
     pub jac: F,
     pub j: SMatrix<f64, M, M>,
-    lu: Option<LU<f64, Const<M>, Const<M>>>,
+    age: Option<u32>,
+    lu: Option<(f64, LU<f64, Const<M>, Const<M>>)>,
 }
 
 impl<F, const M: usize> DenseBlock<F, M>
@@ -78,6 +85,7 @@ where
         DenseBlock {
             jac,
             j: SMatrix::zeros(),
+            age: None,
             lu: None,
         }
     }
@@ -90,20 +98,33 @@ where
 {
     fn jacobian(&mut self, y: &[f64; N]) {
         (self.jac)(y, &mut self.j);
+        self.age = Some(0);
+        self.lu = None;
     }
-    fn factor(&mut self, d: f64) -> bool {
+    fn age(&self) -> Option<u32> {
+        self.age
+    }
+    fn aged(&mut self) {
+        self.age = self.age.map(|a| a.saturating_add(1));
+    }
+    fn factor(&mut self, d: f64) -> (bool, bool) {
+        if let Some((d0, lu)) = &self.lu {
+            if *d0 == d {
+                return (lu.is_invertible(), false);
+            }
+        }
         let mut w = -self.j;
         for k in 0..M {
             w[(k, k)] += d;
         }
         let lu = w.lu();
         let ok = lu.is_invertible();
-        self.lu = Some(lu);
-        ok
+        self.lu = Some((d, lu));
+        (ok, true)
     }
     fn solve(&self, d: f64, r: &mut [f64; N]) {
         let mut b = SVector::<f64, M>::from_column_slice(&r[..M]);
-        if let Some(lu) = &self.lu {
+        if let Some((_, lu)) = &self.lu {
             lu.solve_mut(&mut b);
         }
         r[..M].copy_from_slice(b.as_slice());
@@ -146,9 +167,7 @@ impl Integrator {
         let mut y_new = [0.0; N];
         let mut e = [0.0; N];
         f(y, &mut f0);
-        w.jacobian(y);
         self.stats.evaluations += 1;
-        self.stats.jacobians += 1;
 
         let mut done = 0.0;
         let mut h = self.h.clamp(h_floor.min(tol.h_max), tol.h_max);
@@ -169,8 +188,19 @@ impl Integrator {
                 (h, false)
             };
 
+            // J is kept for JACOBIAN_REUSE accepted steps, and evaluated again at the
+            // current state after a rejection (unless it is from there already)
+            let stale = w
+                .age()
+                .is_none_or(|a| a >= JACOBIAN_REUSE || (rejected_last && a > 0));
+            if stale {
+                w.jacobian(y);
+                self.stats.jacobians += 1;
+            }
             let d = 1.0 / (hs * GAMMA);
-            let singular = !w.factor(d);
+            let (invertible, fresh) = w.factor(d);
+            let singular = !invertible;
+            self.stats.factorizations += fresh as u64;
             for s in 0..4 {
                 if s == 0 {
                     fs = f0;
@@ -232,6 +262,7 @@ impl Integrator {
                 done = if last { span } else { done + hs };
                 *y = y_new;
                 project(y);
+                w.aged();
                 let mut h_new = hs * fac;
                 if rejected_last {
                     h_new = h_new.min(hs);
@@ -244,9 +275,7 @@ impl Integrator {
                 rejected_last = false;
                 if done < span {
                     f(y, &mut f0);
-                    w.jacobian(y);
                     self.stats.evaluations += 1;
-                    self.stats.jacobians += 1;
                 }
             } else {
                 self.stats.rejected += 1;
