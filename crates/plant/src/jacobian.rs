@@ -1,18 +1,27 @@
-//! The Jacobian of the plant's stiff block, in closed form, for the Rosenbrock-W method
+//! The Jacobian of the plant's physical states, in closed form, for the Rosenbrock-W method
 //! ([`crate::integrator::rosenbrock`]).
 //!
-//! The block is the first [`M`] states: the two spools (position, speed), the four chamber
-//! pressures, the supply pressure, the motor speed and its speed-loop integrator. Every stiff
-//! mode of the plant lives there (arm-parameters.md 1.5). Left out, as zero: the columns of
-//! the joint angles and rates (the chambers' volumes and the pistons' flows `A v`, the
-//! 11/36 Hz hydraulic-mechanical coupling) and the rows of the arm and of the energy
-//! integrals. A W-method keeps its order with this approximation; the modes it leaves out
-//! are treated explicitly, and are far from their stability limit at the steps taken.
+//! The block is the first [`M`] = 15 states: the two spools (position, speed), the four
+//! chamber pressures, the supply pressure, the motor speed and its speed-loop integrator,
+//! the joint angles and rates. Every stiff mode of the hydraulics lives there
+//! (arm-parameters.md 1.5), and so do the arm's when its damping is extreme
+//! (`cylinder.viscous_friction` at its bound 1e6 N.s/m), an end stop
+//! (5e7 N/m) is hit or the Coulomb friction's tanh band (20 N over 1 mm/s) is crossed.
+//! The mechanical partials kept: the rods' forces by the pressures, viscous and Coulomb
+//! friction, the stops' spring and damper, the Coriolis terms (all through `M(q)^-1`), and
+//! the chambers' flows by the rod speed and volume. Left out, as zero: how `M`, gravity,
+//! the loads and the mounts' lever arms turn with `q` (a few /s), and the rows of the
+//! energy integrals (their quadratures are then integrated by the method's explicit
+//! weights; measured on the random FPVC run of `energy_balances_within_one_percent` with a
+//! finite-difference Jacobian of every row, the pump's balance closes to 0.01 J of 2194 J
+//! without these rows and to 0.0003 J with them: not worth a 14 x 15 block). A W-method keeps its order with any
+//! approximation; what it leaves out is slow.
 //!
 //! Each partial follows the branch `model::evaluate` takes at this state (spool slew and
-//! stroke limits, cavitation floor, relief cracking, torque limit and anti-windup); at a
-//! branch point either side is a valid approximation. `jacobian_matches_finite_differences`
-//! checks it against the derivative function.
+//! stroke limits, cavitation floor, relief cracking, torque limit and anti-windup, end
+//! stops pushing or not); at a branch point either side is a valid approximation.
+//! `jacobian_matches_finite_differences` and `arm_partials_in_an_end_stop_and_at_creep_speed`
+//! check it against the derivative function.
 
 use crate::arm::Arm;
 use crate::integrator::rosenbrock::LinearlyImplicit;

@@ -5,9 +5,9 @@
 //! (pump flow, hose, relief), [`motor`] (servomotor, speed loop, current limit) with
 //! [`drive_losses`] (motor iron and friction, inverter conduction and switching), [`arm`]
 //! (rigid-body dynamics and cylinder kinematics from `arm_model`); [`model`] couples them
-//! into one state vector integrated by [`integrator`] (ROS34PW2, a Rosenbrock-W method with the
-//! closed-form Jacobian of the stiff block from [`jacobian`]; Dormand-Prince 5(4) as the
-//! reference); [`energy`]
+//! into one state vector integrated by [`integrator`] (ROS34PW2, the default: a Rosenbrock-W method
+//! with the closed-form Jacobian of all 15 physical states from [`jacobian`]; Dormand-Prince
+//! 5(4) as the reference); [`energy`]
 //! accounts the powers; [`variables`] is the FMI table.
 
 pub mod arm;

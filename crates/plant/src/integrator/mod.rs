@@ -1,33 +1,43 @@
 //! The plant's integrators: an L-stable Rosenbrock-W method (the default) and Dormand-Prince
-//! 5(4) (the reference), selected by the `solver.method` parameter.
+//! 5(4) (the reference), selected by the `solver.method` parameter, each at its own
+//! tolerance unless `solver.tolerance` gives one ([`Method::default_tolerance`]: 1e-4 and
+//! 1e-6).
 //!
 //! **Why a Rosenbrock-W method.** The fastest modes of the plant (arm-parameters.md 1.5) are
 //! the hose + relief valve while the relief flows (about -1.2e4 /s), a fully open land
 //! inside the orifice's regularisation band (about -8e3 /s) and the spools (-941 +- 60j /s).
 //! An explicit method's step is bounded by them, not by accuracy: DP5 settles at its
 //! stability limit (about 3.3/|lambda|, 250-350 us), so under FPVC, where the relief flows
-//! throughout, the plant took 4-7 DP5 steps (30-40 right-hand sides) per 1 ms
-//! communication step. All of these modes live in the hydraulics (spools, chamber and
-//! supply pressures, motor), whose partial derivatives are cheap closed forms
-//! ([`crate::jacobian`]); the arm's hydraulic-mechanical modes (11 and 36 Hz) and the end
-//! stops are not stiff at the steps taken. So the method is linearly implicit in the 11
-//! hydraulic states and explicit in the rest:
-//! [ROS34PW2](https://doi.org/10.1016/j.cam.2004.09.036) (Rang & Angermann 2005), 4 stages,
-//! order 3 with an embedded order-2 estimate, L-stable and stiffly accurate, and a
-//! *W-method*: it keeps order 3 with any approximation of the Jacobian, which is what makes
-//! a Jacobian of the stiff block only (the mechanical columns and rows left out) legitimate
-//! rather than a loss of order. Per step: one analytic Jacobian, one LU of the 11 x 11
-//! matrix `I/(h gamma) - J` (nalgebra `SMatrix`, on the stack), four right-hand sides and
-//! four solves. No allocation.
+//! throughout, the plant took 4-7 DP5 steps (30-45 right-hand sides) per 1 ms
+//! communication step. [ROS34PW2](https://doi.org/10.1016/j.cam.2004.09.036) (Rang &
+//! Angermann 2005): 4 stages, order 3 with an embedded order-2 estimate, L-stable and
+//! stiffly accurate, and a *W-method*: it keeps order 3 with any approximation of the
+//! Jacobian. It is linearly implicit in all 15 physical states, with their Jacobian in
+//! closed form ([`crate::jacobian`]: the hydraulics exactly, the arm's stiff terms, i.e.
+//! friction, end stops and the rods' coupling) and explicit only in the energy
+//! quadratures. The arm is in the block because a parameter within its declared range
+//! makes it stiff: `cylinder.viscous_friction` at 1e6 N.s/m diverged at t = 0 with the
+//! arm explicit; the end stops (5e7 N/m) and the Coulomb band are stiff too. Per step:
+//! four right-hand sides and four block solves (two spool 2 x 2, one 11 x 11 LU of the
+//! pressures, motor and arm; nalgebra `SMatrix`, on the stack). The Jacobian is kept for
+//! [`JACOBIAN_REUSE`] accepted steps (and evaluated again after any rejection), the LU
+//! while the Jacobian and the step size stay: in a closed-loop sine run (1 ms steps, callgrind)
+//! that took the plant's step from 23.9k to 17.5k instructions under FPVC and from 32.8k
+//! to 26.6k under VPVC, the trajectories within 1e-4 deg of DP5 at rtol 1e-9 either way.
+//! No allocation.
 //!
-//! **A bounded step.** [`rosenbrock`] never takes a substep smaller than a fixed fraction
-//! of the communication step ([`MAX_SUBSTEPS`]) and spends at most [`MAX_TRIALS`] trial
-//! steps on one communication step: when the trials left would not cover the rest of the
-//! step at the smallest substep, it finishes in equal substeps accepted whatever their error
-//! estimate (L-stability keeps them stable; they are counted in [`Stats::forced`]). So one
-//! doStep costs at most `MAX_TRIALS` x (4 right-hand sides + 1 Jacobian + 1 LU + 4 solves),
-//! whatever the state. DP5 keeps its error control with a trial limit far above normal use
-//! (a failure, not a bound).
+//! **A bounded step.** [`rosenbrock`] never takes a substep smaller than
+//! `min(H, BUDGET_INTERVAL) / MAX_SUBSTEPS` (H the communication step, [`BUDGET_INTERVAL`]
+//! 1 ms) and spends at most [`MAX_TRIALS`] trial steps per started `BUDGET_INTERVAL` of H:
+//! when the trials left would not cover the rest of the step at the smallest substep, it
+//! finishes in equal substeps accepted whatever their error estimate (L-stability keeps
+//! them stable; they are counted in [`Stats::forced`]). So a 1 ms doStep costs at most
+//! `MAX_TRIALS` x (4 right-hand sides + 1 Jacobian + 1 LU + 4 solves), whatever the state,
+//! and a longer one proportionally. (The bound was once per call, floor H/16: a 10-20 ms
+//! step was then integrated at 0.6-1.25 ms substeps accepted above their error, which broke
+//! the energy balance, 15 J of 2191 J whatever the tolerance, and made the result depend
+//! on the communication step.) DP5 keeps its error control with a trial limit far above
+//! normal use (a failure, not a bound).
 //!
 //! Both share the step-size memory [`Integrator`] (carried across communication steps; a
 //! step clipped to land on the communication point does not replace it) and the error norm:

@@ -1,7 +1,8 @@
 //! ROS34PW2 (Rang & Angermann 2005): a 4-stage Rosenbrock-W method of order 3 with an
 //! embedded order-2 solution, L-stable, stiffly accurate; linearly implicit in the first `M`
-//! components of the state (the stiff block), explicit in the rest. Why this method, and
-//! the bound on the work per call: the module docs of [`crate::integrator`].
+//! components of the state (the plant's 15 physical states), explicit in the rest (the
+//! energy quadratures). Why this method, the Jacobian's reuse and the bound on the work
+//! per call: the module docs of [`crate::integrator`].
 //!
 //! Written in the transformed variables of Hairer & Wanner (IV.7, `u_i = sum_j gamma_ij
 //! k_j`), so that the Jacobian enters only through `W = I/(h gamma) - J`:
@@ -147,8 +148,9 @@ impl Integrator {
     /// ROS34PW2. `w` gives an approximation of `df/dy` and its linear solves (any
     /// approximation keeps order 3; the closer, the larger the stable steps of what it
     /// leaves out). `project` puts a state back into its physical range after each accepted
-    /// step and says whether it changed anything. At most [`MAX_TRIALS`] trial steps, none
-    /// shorter than `span / MAX_SUBSTEPS` (or than `tol.h_min`, if larger). Does not allocate.
+    /// step and says whether it changed anything. At most [`trial_budget`]`(span)` trial
+    /// steps, none shorter than `min(span, BUDGET_INTERVAL) / MAX_SUBSTEPS` (or than
+    /// `tol.h_min`, if larger). Does not allocate.
     pub fn rosenbrock<const N: usize>(
         &mut self,
         y: &mut [f64; N],
