@@ -326,8 +326,8 @@ def test_arm_energy_balance_closes_with_the_external_work(plant):
     involved = max(abs(v) for k, v in e.items() if k != "energy.arm_balance_residual")
     print(f"energies {e}; largest |residual| {worst:.3e} J")
     assert e["energy.external_work"] > 1.0 and e["energy.friction"] > 1.0 and e["energy.end_stops"] > 0.0
-    # the default solver (ROS34PW2) treats the end stops explicitly at a bounded substep:
-    # about 6e-6 of the work involved (crates/plant/tests/loads.rs; DP5 closes it to 1e-8)
+    # the default solver (ROS34PW2) resolves an end stop's impact only down to its bounded
+    # substep: about 7.5e-6 of the work involved (crates/plant/tests/loads.rs; DP5 closes it to 1e-8)
     assert worst <= 1e-5 * involved
     balance = e["energy.actuator_work"] + e["energy.external_work"] - e["energy.friction"] - e["energy.end_stops"] - e["energy.arm"]
     assert balance == pytest.approx(e["energy.arm_balance_residual"], abs=1e-9 * involved)
