@@ -40,13 +40,14 @@ fn per_step(c: &mut Criterion) {
     let steps = s.steps() as u32;
     let mut g = c.benchmark_group("communication-step");
     g.sample_size(20);
-    // the closed loop per plant solver (harness::bench::SOLVERS)
-    for (solver, params) in harness::bench::SOLVERS {
+    // the closed loop per plant solver (harness::bench::solvers)
+    for solver in harness::bench::solvers(&f.plant.description) {
         let mut s = s.clone();
-        for &(k, v) in params {
-            s.plant.insert(k.to_string(), v);
+        for (k, v) in &solver.params {
+            s.plant.insert(k.clone(), *v);
         }
-        let name = format!("loop/{}", solver.split(',').next().unwrap_or(solver));
+        let label = &solver.label;
+        let name = format!("loop/{}", label.split(',').next().unwrap_or(label));
         g.bench_function(name, |b| {
             b.iter_custom(|iters| {
                 let mut total = Duration::ZERO;

@@ -1,61 +1,128 @@
 //! `harness bench` (and `cargo xtask bench`): the paper's campaign on one core per plant
 //! solver, one table: real-time factor, the cost per communication step of each FMU's
 //! doStep and of the master, and the doStep wall-time distribution.
+//!
+//! The master's cost is the loop's wall time less the time inside the two doSteps, per
+//! communication step: its own work (wiring, signals, recording, the doStep clock) and the
+//! fmi2GetReal/fmi2SetReal calls with what the FMUs do inside them (the controller computes
+//! its commands in the fmi2GetReal after its inputs are set: direct feedthrough). It is
+//! measured twice: in the campaign as the paper runs it (every point recorded, which its
+//! metrics need) and in a second run of the campaign recording every 10th point (issue 12's
+//! definition), where the points between read only the outputs the other FMU takes.
 
 use crate::cosim::{Fmus, Percentiles};
 use crate::error::Result;
-use crate::paper::{self, run_many_with, CampaignOptions};
+use crate::fmu::ModelDescription;
+use crate::paper::{self, run_many_with, Campaign, CampaignOptions};
 use crate::report;
 use std::fmt::Write;
 
-/// The solvers compared: a label and the plant parameters that select it.
-pub const SOLVERS: [(&str, &[(&str, f64)]); 2] = [
-    ("DP5, rtol 1e-6 (default)", &[]),
-    (
-        "ROS34PW2, rtol 1e-4",
-        &[("solver.method", 2.0), ("solver.tolerance", 1e-4)],
-    ),
-];
+/// The plant's solvers compared: its `solver.method` value and the relative tolerance each
+/// is run at (for the plant's default method, its default tolerance).
+pub const METHODS: [(i64, f64); 2] = [(1, 1e-6), (2, 1e-4)];
+
+/// The recording interval of the master's second measurement (issue 12's target).
+pub const RECORD_EVERY: usize = 10;
+
+/// One solver of the table: its label and the plant parameters that select it.
+#[derive(Debug, Clone)]
+pub struct Solver {
+    pub label: String,
+    pub params: Vec<(String, f64)>,
+}
+
+/// The solvers of [`METHODS`], named and marked as in the plant's model description (which
+/// method is its default: `solver.method`'s start; its items' names).
+pub fn solvers(plant: &ModelDescription) -> Vec<Solver> {
+    let var = |n: &str| plant.variables.iter().find(|v| v.name == n);
+    let method = var("solver.method");
+    let default_method = method.and_then(|v| v.start).map(|s| s as i64);
+    let default_rtol = var("solver.tolerance").and_then(|v| v.start);
+    let items = method
+        .and_then(|v| v.declared_type.as_ref())
+        .and_then(|t| plant.enumerations.get(t));
+    METHODS
+        .iter()
+        .map(|&(m, rtol)| {
+            let name = items
+                .and_then(|it| it.iter().find(|(_, v)| *v == m))
+                .map_or_else(|| format!("solver.method {m}"), |(n, _)| n.clone());
+            if Some(m) == default_method {
+                let rtol = default_rtol.unwrap_or(rtol);
+                Solver {
+                    label: format!("{name}, rtol {rtol:e} (default)"),
+                    params: Vec::new(),
+                }
+            } else {
+                Solver {
+                    label: format!("{name}, rtol {rtol:e}"),
+                    params: vec![
+                        ("solver.method".into(), m as f64),
+                        ("solver.tolerance".into(), rtol),
+                    ],
+                }
+            }
+        })
+        .collect()
+}
 
 /// One row of the table.
 #[derive(Debug, Clone)]
 pub struct BenchRow {
-    pub solver: &'static str,
+    pub solver: String,
     pub real_time_factor: f64,
     pub plant_us_per_step: f64,
     pub controller_us_per_step: f64,
+    /// Every point recorded (the paper's campaign).
     pub master_us_per_step: f64,
+    /// Every [`RECORD_EVERY`]-th point recorded.
+    pub master_us_per_step_sparse: f64,
     pub plant: Percentiles,
     pub controller: Percentiles,
 }
 
-/// Runs the campaign once per solver on one thread.
-pub fn run(fmus: &Fmus) -> Result<Vec<BenchRow>> {
-    let opts = CampaignOptions {
-        jobs: 1,
-        ..Default::default()
-    };
-    SOLVERS
+/// The master's cost per communication step over a campaign, us.
+fn master_us(c: &Campaign) -> f64 {
+    let steps: usize = c.runs.iter().map(|r| r.timing.steps).sum();
+    let t: f64 = c
+        .runs
         .iter()
-        .map(|&(solver, params)| {
+        .map(|r| r.timing.loop_s - r.timing.controller_do_step_s - r.timing.plant_do_step_s)
+        .sum();
+    t / steps.max(1) as f64 * 1e6
+}
+
+/// Runs the campaign once per solver on one thread, and again recording every
+/// [`RECORD_EVERY`]-th point for the master's cost.
+pub fn run(fmus: &Fmus) -> Result<Vec<BenchRow>> {
+    solvers(&fmus.plant.description)
+        .into_iter()
+        .map(|solver| {
             let mut scenarios = paper::scenarios();
             for s in &mut scenarios {
-                for &(k, v) in params {
-                    s.plant.insert(k.to_string(), v);
+                for (k, v) in &solver.params {
+                    s.plant.insert(k.clone(), *v);
                 }
             }
-            let c = run_many_with(&scenarios, fmus, &opts)?;
+            let opts = |record_every| CampaignOptions {
+                jobs: 1,
+                record_every,
+                ..Default::default()
+            };
+            let c = run_many_with(&scenarios, fmus, &opts(1))?;
+            let sparse = run_many_with(&scenarios, fmus, &opts(RECORD_EVERY))?;
             let s = report::summary(&c);
             let steps: usize = c.runs.iter().map(|r| r.timing.steps).sum();
             let per = |f: fn(&crate::cosim::StepTiming) -> f64| {
                 c.runs.iter().map(|r| f(&r.timing)).sum::<f64>() / steps.max(1) as f64 * 1e6
             };
             Ok(BenchRow {
-                solver,
+                solver: solver.label,
                 real_time_factor: s.real_time_factor,
                 plant_us_per_step: per(|t| t.plant_do_step_s),
                 controller_us_per_step: per(|t| t.controller_do_step_s),
-                master_us_per_step: per(|t| t.loop_s - t.controller_do_step_s - t.plant_do_step_s),
+                master_us_per_step: master_us(&c),
+                master_us_per_step_sparse: master_us(&sparse),
                 plant: s.do_step_timing.plant,
                 controller: s.do_step_timing.controller,
             })
@@ -78,18 +145,26 @@ pub fn machine() -> String {
     format!("{cpu}, {cores} cores")
 }
 
+/// The load average (1, 5, 15 min) as /proc/loadavg gives it, for the table's caption.
+pub fn load_average() -> String {
+    std::fs::read_to_string("/proc/loadavg")
+        .ok()
+        .map(|t| t.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
+        .unwrap_or_else(|| "unknown".into())
+}
+
 /// The table (markdown).
 pub fn table(rows: &[BenchRow]) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "| solver | real-time factor (campaign, 1 core) | plant doStep us/step | plant p99.9 / max us | controller doStep us/step | controller p99.9 / max us | master us/step |"
+        "| solver | real-time factor (campaign, 1 core) | plant doStep us/step | plant p99.9 / max us | controller doStep us/step | controller p99.9 / max us | master us/step, every point recorded | master us/step, every {RECORD_EVERY}th point recorded |"
     );
-    let _ = writeln!(s, "|---|---|---|---|---|---|---|");
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|");
     for r in rows {
         let _ = writeln!(
             s,
-            "| {} | {:.0} | {:.2} | {:.1} / {:.0} | {:.2} | {:.1} / {:.0} | {:.2} |",
+            "| {} | {:.0} | {:.2} | {:.1} / {:.0} | {:.2} | {:.1} / {:.0} | {:.2} | {:.2} |",
             r.solver,
             r.real_time_factor,
             r.plant_us_per_step,
@@ -98,7 +173,8 @@ pub fn table(rows: &[BenchRow]) -> String {
             r.controller_us_per_step,
             r.controller.p99_9_us,
             r.controller.max_us,
-            r.master_us_per_step
+            r.master_us_per_step,
+            r.master_us_per_step_sparse
         );
     }
     s

@@ -331,6 +331,7 @@ fn campaign_options(common: &Common) -> Result<CampaignOptions> {
         } else {
             None
         },
+        record_every: 1,
     })
 }
 
@@ -394,8 +395,18 @@ pub fn main_with(cli: Cli) -> Result<()> {
         }
         Command::Bench { fmu_dir } => {
             let fmus = Fmus::load(&fmu_dir.unwrap_or_else(default_fmu_dir))?;
+            let before = crate::bench::load_average();
             let rows = crate::bench::run(&fmus)?;
-            println!("machine: {}\n", crate::bench::machine());
+            println!(
+                "machine: {}; load average (1, 5, 15 min) {before} before, {} after",
+                crate::bench::machine(),
+                crate::bench::load_average()
+            );
+            println!(
+                "master: the loop less the two doSteps (its own work, fmi2Get/SetReal and what the FMUs do in them); \
+                 the paper's campaign records every point, the last column every {}th\n",
+                crate::bench::RECORD_EVERY
+            );
             print!("{}", crate::bench::table(&rows));
             Ok(())
         }

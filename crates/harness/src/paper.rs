@@ -268,6 +268,9 @@ pub struct CampaignOptions {
     /// Run every scenario on this system FMU (arm_system.fmu) instead of the pair
     /// ([`crate::cosim::run_system_with`]).
     pub system: Option<std::sync::Arc<crate::fmu::Fmu>>,
+    /// Record every N-th point only (`RunOptions::record_every`; 0 or 1: every point, which
+    /// the metrics need).
+    pub record_every: usize,
 }
 
 #[derive(Debug, Clone)]
@@ -332,6 +335,7 @@ pub fn run_many_with(
         fmu_dir: None,
         progress: bar.clone(),
         fmu_debug_log: opts.fmu_debug_log,
+        record_every: opts.record_every,
     };
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)

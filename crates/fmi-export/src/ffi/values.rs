@@ -56,8 +56,12 @@ unsafe fn get_values<M: CoSimModel, T>(
         let vr = slice(vr, n, "vr[]")?;
         let value = slice_mut(value, n, "value[]")?;
         inst.core.update();
+        // The table once per call, not per entry (each look-up goes through its OnceLock).
+        let vars = M::variables();
         for (r, out) in vr.iter().zip(value.iter_mut()) {
-            let v = lookup::<M>(*r)?;
+            let v = vars
+                .get(*r as usize)
+                .ok_or_else(|| format!("unknown value reference {r}"))?;
             *out = read(&v.kind, &inst.core.model).ok_or_else(|| wrong_type(v, *r, wanted))?;
         }
         Ok(OK)
@@ -135,6 +139,50 @@ pub unsafe fn get_string<M: CoSimModel>(
     })
 }
 
+/// fmi2SetReal's common case, a master's every step: every entry a Real that may be set in
+/// this state, finite and within its declared range. Checked without building a message (or
+/// looking the table up per entry) and then applied, with the effect of [`set_values`]; false
+/// (nothing changed) when any entry is not that plain, for the full path to check again,
+/// warn or refuse with its reason.
+fn set_reals_plain<M: CoSimModel>(inst: &mut Instance<M>, vr: &[u32], value: &[f64]) -> bool {
+    let vars = M::variables();
+    let after_init = !matches!(
+        inst.core.state,
+        State::Instantiated | State::InitializationMode
+    );
+    let plain = vr.iter().zip(value).all(|(&r, &x)| {
+        vars.get(r as usize).is_some_and(|v| match &v.kind {
+            Kind::Real(rv) => {
+                let settable = if after_init {
+                    v.is_settable_after_init()
+                } else {
+                    v.is_settable()
+                };
+                settable
+                    && rv.set.is_some()
+                    && x.is_finite()
+                    && !rv.min.is_some_and(|m| x < m)
+                    && !rv.max.is_some_and(|m| x > m)
+            }
+            _ => false,
+        })
+    });
+    if !plain {
+        return false;
+    }
+    for (&r, &x) in vr.iter().zip(value) {
+        if let Kind::Real(model_description::RealVar { set: Some(set), .. }) =
+            &vars[r as usize].kind
+        {
+            set(&mut inst.core.model, x);
+        }
+    }
+    if !vr.is_empty() {
+        inst.core.dirty = true;
+    }
+    true
+}
+
 /// Validates every value first, then writes them all: a refused call changes nothing.
 unsafe fn set_values<M: CoSimModel, T: Copy>(
     inst: &mut Instance<M>,
@@ -170,6 +218,9 @@ pub unsafe fn set_real<M: CoSimModel>(
     call::<M>(c, "fmi2SetReal", st::SET, |inst| {
         let vr = slice(vr, n, "vr[]")?;
         let value = slice(value, n, "value[]")?;
+        if set_reals_plain(inst, vr, value) {
+            return Ok(OK);
+        }
         set_values(
             inst,
             vr,

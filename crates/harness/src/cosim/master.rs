@@ -64,6 +64,17 @@ impl CoSim {
         self.sys.time()
     }
 
+    /// Record every `n`-th point only ([`System::set_record_every`]): at the points between,
+    /// only the outputs the other FMU (or an element) reads are current.
+    pub fn set_record_every(&mut self, n: usize) {
+        self.sys.set_record_every(n)
+    }
+
+    /// Whether every value is current at this point ([`CoSim::set_record_every`]).
+    pub fn recorded_point(&self) -> bool {
+        self.sys.recorded_point()
+    }
+
     /// Communication steps done so far (`k`).
     pub fn steps_done(&self) -> usize {
         self.sys.steps_done()
@@ -132,6 +143,12 @@ impl CoSim {
     #[inline]
     pub fn values(&self) -> impl Iterator<Item = f64> + '_ {
         self.sys.values()
+    }
+
+    /// [`CoSim::values`] written to `row` (one value per channel): copies only.
+    #[inline]
+    pub fn write_values(&self, row: &mut [f64]) {
+        self.sys.write_values(row)
     }
 
     /// Wall time spent inside fmi2DoStep so far: (controller, plant), s.

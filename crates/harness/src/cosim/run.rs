@@ -19,6 +19,10 @@ pub struct RunOptions {
     /// Instantiate the FMUs with loggingOn = fmi2True (their logCalls and logEvents
     /// categories): an error then quotes the calls before it; every FMI call formats a message.
     pub fmu_debug_log: bool,
+    /// Record every N-th communication point only, and the last (0 or 1: every point, as the
+    /// metrics need; `harness bench` measures the master at 10). Between them the master
+    /// reads only the outputs the other FMU takes ([`CoSim::set_record_every`]).
+    pub record_every: usize,
 }
 
 /// One recorded variable: `controller.<name>`, `plant.<name>` or a signal (for a scenario,
@@ -227,8 +231,11 @@ trait Stream {
     fn steps(&self) -> usize;
     fn steps_done(&self) -> usize;
     fn step(&mut self) -> Result<()>;
+    fn set_record_every(&mut self, n: usize);
+    fn recorded_point(&self) -> bool;
     fn channels(&self) -> Vec<Channel>;
-    fn values(&self) -> impl Iterator<Item = f64> + '_;
+    /// Every recorded value at the current point, in the order of `channels`.
+    fn write_values(&self, row: &mut [f64]);
     /// (controller, plant) doStep wall time, s.
     fn do_step_seconds(&self) -> (f64, f64);
     /// (controller, plant) distribution of the doStep wall times.
@@ -249,11 +256,17 @@ impl Stream for CoSim {
     fn step(&mut self) -> Result<()> {
         CoSim::step(self)
     }
+    fn set_record_every(&mut self, n: usize) {
+        CoSim::set_record_every(self, n)
+    }
+    fn recorded_point(&self) -> bool {
+        CoSim::recorded_point(self)
+    }
     fn channels(&self) -> Vec<Channel> {
         CoSim::channels(self)
     }
-    fn values(&self) -> impl Iterator<Item = f64> + '_ {
-        CoSim::values(self)
+    fn write_values(&self, row: &mut [f64]) {
+        CoSim::write_values(self, row)
     }
     fn do_step_seconds(&self) -> (f64, f64) {
         CoSim::do_step_seconds(self)
@@ -279,11 +292,17 @@ impl Stream for System {
     fn step(&mut self) -> Result<()> {
         System::step(self)
     }
+    fn set_record_every(&mut self, n: usize) {
+        System::set_record_every(self, n)
+    }
+    fn recorded_point(&self) -> bool {
+        System::recorded_point(self)
+    }
     fn channels(&self) -> Vec<Channel> {
         System::channels(self)
     }
-    fn values(&self) -> impl Iterator<Item = f64> + '_ {
-        System::values(self)
+    fn write_values(&self, row: &mut [f64]) {
+        System::write_values(self, row)
     }
     fn do_step_seconds(&self) -> (f64, f64) {
         (System::do_step_seconds(self).iter().sum(), 0.0)
@@ -301,19 +320,24 @@ impl Stream for System {
 /// Steps `cs` to its end, every point recorded, and the metrics.
 fn record(scenario: &Scenario, cs: &mut impl Stream, opts: &RunOptions) -> Result<RunResult> {
     let n = cs.steps();
-    // Recording, preallocated for every point: the loop does not allocate.
+    // Recording, preallocated for every point: the loop does not allocate. The points go
+    // row by row into one buffer (a copy per value, the cheapest the loop can do), and
+    // into their channels after the loop.
     let mut channels = cs.channels();
-    for c in &mut channels {
-        c.data.reserve_exact(n + 1);
-    }
-    let mut time = Vec::with_capacity(n + 1);
+    let width = channels.len();
+    let every = opts.record_every.max(1);
+    cs.set_record_every(every);
+    let points = n / every + 2;
+    let mut rows = vec![0.0; points * width];
+    let mut time = Vec::with_capacity(points);
 
     const PROGRESS_EVERY: usize = 1000;
     let start = Instant::now();
     loop {
-        time.push(cs.time()); // 5
-        for (c, v) in channels.iter_mut().zip(cs.values()) {
-            c.data.push(v);
+        if cs.recorded_point() {
+            let k = time.len();
+            time.push(cs.time()); // 5
+            cs.write_values(&mut rows[k * width..(k + 1) * width]);
         }
         if cs.steps_done() == n {
             break;
@@ -326,6 +350,11 @@ fn record(scenario: &Scenario, cs: &mut impl Stream, opts: &RunOptions) -> Resul
         }
     }
     let loop_s = start.elapsed().as_secs_f64();
+    rows.truncate(time.len() * width);
+    for (j, c) in channels.iter_mut().enumerate() {
+        c.data = rows.iter().skip(j).step_by(width).copied().collect();
+    }
+    drop(rows);
     let (controller_do_step_s, plant_do_step_s) = cs.do_step_seconds();
     let (controller_do_step, plant_do_step) = cs.do_step_percentiles();
     let timing = StepTiming {

@@ -16,6 +16,8 @@ pub(super) struct Side {
     pub(super) real_out: Vec<f64>,
     /// Whether each Real output is recorded (all but the setup's unrecorded ones).
     recorded: Vec<bool>,
+    /// The indices of the recorded Real outputs, in order (what the recording copies).
+    recorded_idx: Vec<usize>,
     int_out_vrs: Vec<u32>,
     int_out: Vec<i32>,
     extra_vrs: Vec<u32>,
@@ -24,6 +26,11 @@ pub(super) struct Side {
     extra: Vec<f64>,
     pub(super) in_vrs: Vec<u32>,
     pub(super) in_vals: Vec<f64>,
+    /// The Real outputs something reads (an input, an element): all a point that is not
+    /// recorded needs. Their value references, indices in `real_out`, and a buffer.
+    linked_vrs: Vec<u32>,
+    linked_idx: Vec<usize>,
+    linked_buf: Vec<f64>,
 }
 
 impl Side {
@@ -56,6 +63,7 @@ impl Side {
             label: label.to_string(),
             real_out: vec![0.0; real_outs.len()],
             recorded: vec![true; real_outs.len()],
+            recorded_idx: (0..real_outs.len()).collect(),
             real_out_vrs: real_outs.iter().map(|v| v.value_reference).collect(),
             real_out_names: real_outs.iter().map(|v| v.name.clone()).collect(),
             int_out: vec![0; int_out_vrs.len()],
@@ -65,6 +73,9 @@ impl Side {
             extra_channels: Vec::new(),
             extra: Vec::new(),
             in_vrs,
+            linked_vrs: Vec::new(),
+            linked_idx: Vec::new(),
+            linked_buf: Vec::new(),
         })
     }
 
@@ -113,6 +124,7 @@ impl Side {
     pub(super) fn skip_recording(&mut self, name: &str) {
         if let Some(i) = self.output_index(name) {
             self.recorded[i] = false;
+            self.recorded_idx.retain(|&j| j != i);
         }
     }
 
@@ -146,6 +158,34 @@ impl Side {
         }
         if !self.extra_vrs.is_empty() {
             self.inst.get_reals(&self.extra_vrs, &mut self.extra)?;
+        }
+        Ok(())
+    }
+
+    /// Marks Real output `i` as read by something ([`Side::read_linked`] reads it).
+    pub(super) fn link_output(&mut self, i: usize) {
+        if let Err(at) = self.linked_idx.binary_search(&i) {
+            self.linked_idx.insert(at, i);
+            self.linked_vrs = self
+                .linked_idx
+                .iter()
+                .map(|&j| self.real_out_vrs[j])
+                .collect();
+            self.linked_buf = vec![0.0; self.linked_idx.len()];
+        }
+    }
+
+    /// Reads only the Real outputs something reads (one get call, none if nothing does):
+    /// at a point that is not recorded the others are not needed, and keep their last value.
+    #[inline]
+    pub(super) fn read_linked(&mut self) -> Result<()> {
+        if self.linked_vrs.is_empty() {
+            return Ok(());
+        }
+        self.inst
+            .get_reals(&self.linked_vrs, &mut self.linked_buf)?;
+        for (&i, &x) in self.linked_idx.iter().zip(&self.linked_buf) {
+            self.real_out[i] = x;
         }
         Ok(())
     }
@@ -192,12 +232,32 @@ impl Side {
     /// The current values: recorded Real outputs, Integer outputs, extras.
     #[inline]
     pub(super) fn values(&self) -> impl Iterator<Item = f64> + '_ {
-        self.real_out
+        self.recorded_idx
             .iter()
-            .zip(&self.recorded)
-            .filter(|(_, &r)| r)
-            .map(|(&v, _)| v)
+            .map(|&i| self.real_out[i])
             .chain(self.int_out.iter().map(|&i| i as f64))
             .chain(self.extra.iter().copied())
+    }
+
+    /// How many values [`Side::values`] gives.
+    pub(super) fn value_count(&self) -> usize {
+        self.recorded_idx.len() + self.int_out.len() + self.extra.len()
+    }
+
+    /// [`Side::values`] written to the start of `row`, which has room for them: the
+    /// recording's hot path, one copy per value. Returns the rest of `row`.
+    #[inline]
+    pub(super) fn write_values<'a>(&self, row: &'a mut [f64]) -> &'a mut [f64] {
+        let (reals, rest) = row.split_at_mut(self.recorded_idx.len());
+        for (o, &i) in reals.iter_mut().zip(&self.recorded_idx) {
+            *o = self.real_out[i];
+        }
+        let (ints, rest) = rest.split_at_mut(self.int_out.len());
+        for (o, &i) in ints.iter_mut().zip(&self.int_out) {
+            *o = f64::from(i);
+        }
+        let (extra, rest) = rest.split_at_mut(self.extra.len());
+        extra.copy_from_slice(&self.extra);
+        rest
     }
 }

@@ -134,6 +134,11 @@ pub struct System {
     do_step_s: Vec<f64>,
     /// Per component: the distribution of one fmi2DoStep's wall time.
     do_step_times: Vec<Histogram>,
+    /// The clock before the first doStep of a step and after each (in stepping order).
+    stamps: Vec<Instant>,
+    /// Points recorded: every `record_every`-th and the last; at the others only the
+    /// outputs something reads are read ([`System::set_record_every`]).
+    record_every: usize,
 }
 
 const _: fn() = || {
@@ -352,6 +357,8 @@ impl System {
             k: 0,
             do_step_s: vec![0.0; count],
             do_step_times: vec![Histogram::default(); count],
+            stamps: vec![Instant::now(); count + 1],
+            record_every: 1,
             sides,
         };
         if setup.signal_derivatives {
@@ -367,6 +374,20 @@ impl System {
                     }
                 }
             }
+        }
+        // The outputs read at every point: the sources of inputs, and the elements' reads.
+        let linked: Vec<(usize, usize)> = sys
+            .feeds
+            .iter()
+            .flatten()
+            .filter_map(|&(_, src)| match src {
+                Source::Output(d, o) => Some((d, o)),
+                _ => None,
+            })
+            .chain(sys.law_reads.iter().flatten().copied())
+            .collect();
+        for (d, o) in linked {
+            sys.sides[d].link_output(o);
         }
         sys.initialise(setup)?;
         // The exchange at t = 0: every output was read on leaving initialisation.
@@ -467,6 +488,7 @@ impl System {
     #[inline]
     fn settle(&mut self) -> Result<()> {
         let t = self.time();
+        let full = self.recorded_point();
         for k in 0..self.order.step.len() {
             let c = self.order.step[k];
             for &(i, src) in &self.feeds[c] {
@@ -489,7 +511,11 @@ impl System {
                 )?;
             }
             if self.order.reread[c] {
-                self.sides[c].read_outputs()?;
+                if full {
+                    self.sides[c].read_outputs()?;
+                } else {
+                    self.sides[c].read_linked()?;
+                }
             }
         }
         Ok(())
@@ -500,19 +526,33 @@ impl System {
     /// an FMU fails.
     pub fn step(&mut self) -> Result<()> {
         let t = self.time();
-        for k in 0..self.order.step.len() {
+        // One clock reading between two doSteps ends the first's interval and starts the
+        // second's (what lies between is a few instructions): N + 1 readings for N FMUs.
+        // The bookkeeping waits until every doStep is done, so that none of it is timed.
+        let count = self.order.step.len();
+        self.stamps[0] = Instant::now();
+        for k in 0..count {
+            self.sides[self.order.step[k]].inst.do_step(t, self.h)?;
+            self.stamps[k + 1] = Instant::now();
+        }
+        for k in 0..count {
             let c = self.order.step[k];
-            let t0 = Instant::now();
-            self.sides[c].inst.do_step(t, self.h)?;
-            let dt = t0.elapsed().as_secs_f64();
+            let dt = self.stamps[k + 1]
+                .duration_since(self.stamps[k])
+                .as_secs_f64();
             self.do_step_s[c] += dt;
             self.do_step_times[c].add(dt);
         }
         self.k += 1;
+        let full = self.recorded_point();
         for k in 0..self.order.step.len() {
             let c = self.order.step[k];
             if self.order.early[c] {
-                self.sides[c].read_outputs()?;
+                if full {
+                    self.sides[c].read_outputs()?;
+                } else {
+                    self.sides[c].read_linked()?;
+                }
             }
         }
         self.evaluate_sources();
@@ -521,6 +561,19 @@ impl System {
 
     pub fn time(&self) -> f64 {
         self.k as f64 * self.h
+    }
+
+    /// Record every `n`-th point only (n >= 1; 1, the default: every point): at the points
+    /// between, only the outputs an input or element reads are read (one narrower get call
+    /// per component), and the other outputs ([`System::values`]) keep their last values.
+    pub fn set_record_every(&mut self, n: usize) {
+        self.record_every = n.max(1);
+    }
+
+    /// Whether the current point is recorded (every `record_every`-th, and the last): its
+    /// values are all current.
+    pub fn recorded_point(&self) -> bool {
+        self.k.is_multiple_of(self.record_every) || self.k == self.n
     }
 
     pub fn steps_done(&self) -> usize {
@@ -589,6 +642,27 @@ impl System {
             .chain(&self.port_now)
             .copied()
             .chain(self.sides.iter().flat_map(|s| s.values()))
+    }
+
+    /// How many values [`System::values`] gives (the number of `channels`).
+    pub fn value_count(&self) -> usize {
+        self.signal_now.len()
+            + self.port_now.len()
+            + self.sides.iter().map(Side::value_count).sum::<usize>()
+    }
+
+    /// [`System::values`] written to `row` (of [`System::value_count`] values): the
+    /// recording's hot path, copies only.
+    #[inline]
+    pub fn write_values(&self, row: &mut [f64]) {
+        let (signals, rest) = row.split_at_mut(self.signal_now.len());
+        signals.copy_from_slice(&self.signal_now);
+        let (ports, mut rest) = rest.split_at_mut(self.port_now.len());
+        ports.copy_from_slice(&self.port_now);
+        for s in &self.sides {
+            rest = s.write_values(rest);
+        }
+        debug_assert!(rest.is_empty());
     }
 
     /// Wall time inside each component's fmi2DoStep so far (listed order), s.
