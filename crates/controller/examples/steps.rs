@@ -1,7 +1,8 @@
 //! The controller alone through the FMI layer as a master drives it (set the four angle
-//! inputs, fmi2DoStep of 1 ms, get every Real output), for instruction counts:
-//! `valgrind --tool=callgrind --toggle-collect='steps::do_step' target/release/examples/steps
-//! vpvc 10000` counts what one doStep costs (divide by the steps).
+//! inputs, get every Real output: the commands for them, then fmi2DoStep of 1 ms), for
+//! instruction counts: `valgrind --tool=callgrind --toggle-collect='steps::do_step'
+//! target/release/examples/steps vpvc 10000` counts what one doStep costs (divide by the
+//! steps), `--toggle-collect='steps::exchange'` the whole point: set, get and doStep.
 
 use controller::Controller;
 use fmi_export::sys::*;
@@ -36,6 +37,27 @@ fn vr(name: &str) -> u32 {
 #[inline(never)]
 unsafe fn do_step(c: fmi2Component, t: f64) -> fmi2Status {
     ffi::do_step::<Controller>(c, t, TS, 1)
+}
+
+/// One communication point as a master of a direct-feedthrough FMU does it: the inputs set,
+/// the outputs read, then the step; not inlined, for callgrind.
+///
+/// # Safety
+/// `c` is a live, initialised instance; `inputs`/`u` and `outputs`/`out` of equal lengths.
+#[inline(never)]
+unsafe fn exchange(
+    c: fmi2Component,
+    t: f64,
+    inputs: &[u32],
+    u: &[f64],
+    outputs: &[u32],
+    out: &mut [f64],
+) -> [fmi2Status; 3] {
+    [
+        ffi::set_real::<Controller>(c, inputs.as_ptr(), inputs.len(), u.as_ptr()),
+        ffi::get_real::<Controller>(c, outputs.as_ptr(), outputs.len(), out.as_mut_ptr()),
+        do_step(c, t),
+    ]
 }
 
 fn main() {
@@ -94,14 +116,7 @@ fn main() {
         for k in 0..steps {
             let (d, y) = (demand(t), demand(t - 0.02));
             let u = [d[0], d[1], y[0], y[1]];
-            assert_eq!(
-                ffi::set_real::<Controller>(c, inputs.as_ptr(), 4, u.as_ptr()),
-                ok
-            );
-            assert_eq!(do_step(c, t), ok);
-            let st =
-                ffi::get_real::<Controller>(c, outputs.as_ptr(), outputs.len(), out.as_mut_ptr());
-            assert_eq!(st, ok);
+            assert_eq!(exchange(c, t, &inputs, &u, &outputs, &mut out), [ok; 3]);
             // FNV-1a over the outputs' bits: a change of any output shows in the print
             for x in black_box(&out) {
                 hash = (hash ^ x.to_bits()).wrapping_mul(0x100_0000_01b3);

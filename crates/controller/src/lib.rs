@@ -19,6 +19,7 @@ pub mod load_prediction;
 pub mod memo;
 pub mod model;
 pub mod params;
+pub mod pending;
 pub mod pressure_rate;
 pub mod variables;
 

@@ -26,6 +26,7 @@ use crate::load_estimate::{self, LoadEstimate};
 use crate::load_prediction::{cylinder_forces, HAND_FORCE_LIMIT};
 use crate::memo::{force_key, prediction_key, Memos};
 use crate::params::{Mode, Params, PiGains, JOINTS};
+use crate::pending::Pending;
 use crate::pressure_rate::PressureRate;
 use fmi_export::CoSimModel;
 use model_description::{Kind, ModelInfo, Variable};
@@ -101,12 +102,16 @@ pub struct Controller {
     /// Memos of what the pending evaluation and the next step's first share (memo.rs).
     #[serde(skip)]
     memos: Memos,
+    /// The evaluation calculate_values made of the pending instant (pending.rs).
+    #[serde(skip)]
+    pending: Pending<Evaluation>,
 }
 /// [`CoSimModel::step_warnings`] bit: a VPVC step over several samples without demand
 /// derivatives.
 pub const WARN_HELD_DEMAND: u32 = 1;
 
 /// One evaluation at a sample instant: the outputs and what advancing the states needs.
+#[derive(Clone, Copy)]
 struct Evaluation {
     outputs: Outputs,
     demand: [f64; 2],
@@ -152,6 +157,7 @@ impl Controller {
             input_derivatives: [InputDerivatives::default(); INPUT_COUNT],
             filter_input: [0.0; 2],
             memos: Memos::default(),
+            pending: Pending::default(),
         };
         c.initialise(start_time);
         c
@@ -170,6 +176,7 @@ impl Controller {
             self.filter_input[i] = u;
         }
         self.pi = [ValvePi::default(); 2];
+        self.pending = Pending::default();
         self.load_estimate = LoadEstimate::default();
         self.pressure_rate = PressureRate::default();
         let ps = self.evaluate(start_time).outputs.supply_pressure_prediction;
@@ -418,8 +425,8 @@ impl Controller {
 
     /// Process the pending sample instant, sample `j` of the `n` in this step whose filter
     /// ramps start at `ramp_start`: outputs, then advance every state by Ts.
-    fn sample(&mut self, j: u64, n: u64, ramp_start: [f64; 2]) {
-        let ev = self.evaluate(self.next_sample_time());
+    fn sample(&mut self, j: u64, n: u64, ramp_start: [f64; 2], kept: Option<Evaluation>) {
+        let ev = kept.unwrap_or_else(|| self.evaluate(self.next_sample_time()));
         self.outputs = ev.outputs;
         let ts = self.params.sample_period;
         let f = self.params.filter_frequency;
@@ -555,10 +562,6 @@ impl CoSimModel for Controller {
         Controller::with(Params::default(), crate::variables::start_inputs(), 0.0)
     }
 
-    /// do_step evaluates each instant it processes, and the pending one at its end, from the
-    /// inputs as set; what calculate_values held before never reaches an output.
-    const STEP_CALCULATES_VALUES: bool = true;
-
     fn setup_experiment(&mut self, start_time: f64, _tolerance: Option<f64>) {
         self.start_time = start_time;
         self.communication_point = start_time;
@@ -595,7 +598,9 @@ impl CoSimModel for Controller {
 
     fn calculate_values(&mut self, time: f64) {
         if (time - self.next_sample_time()).abs() <= self.tolerance() {
-            self.outputs = self.evaluate(time).outputs;
+            let ev = self.evaluate(time);
+            self.outputs = ev.outputs;
+            self.pending.keep(self.next_sample, ev);
         }
     }
 
@@ -612,6 +617,26 @@ impl CoSimModel for Controller {
     }
 
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
+        self.advance(t, h, false, true)
+    }
+
+    /// do_step_current evaluates each instant it processes (or takes calculate_values'
+    /// evaluation of the first, when nothing was set since), and leaves the pending one at its
+    /// end to calculate_values: a master sets the inputs there before it reads the commands
+    /// (direct feedthrough), so an evaluation from the inputs of the step's start would be
+    /// thrown away.
+    const STEP_DEFERS_VALUES: bool = true;
+
+    fn do_step_current(&mut self, t: f64, h: f64, current: bool) -> Result<(), String> {
+        self.advance(t, h, current, false)
+    }
+}
+
+impl Controller {
+    /// Processes every instant in `[t, t + h)` (module docs): the first from the kept
+    /// evaluation if `current` (nothing set since calculate_values made it); with
+    /// `end_values`, the outputs of the instant it ends on, if it ends on one.
+    fn advance(&mut self, t: f64, h: f64, current: bool, end_values: bool) -> Result<(), String> {
         let end = t + h;
         let tol = self.tolerance();
         // Every step leaves the next instant at or after its end, so a counter that lags the
@@ -625,10 +650,11 @@ impl CoSimModel for Controller {
         }
         let n = self.samples_before(end);
         let ramp_start = self.filter_input;
+        let mut kept = self.pending.take(self.next_sample).filter(|_| current);
         for j in 0..n {
-            self.sample(j, n, ramp_start);
+            self.sample(j, n, ramp_start, kept.take());
         }
-        if (end - self.next_sample_time()).abs() <= tol {
+        if end_values && (end - self.next_sample_time()).abs() <= tol {
             self.outputs = self.evaluate(end).outputs;
         }
         self.communication_point = end;

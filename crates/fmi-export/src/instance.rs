@@ -1,6 +1,7 @@
 //! One FMU instance: the model, its time, its FMI state and its logger.
 
 use crate::logger::Logger;
+use crate::real_table::RealTable;
 use crate::repeats::Repeats;
 use crate::state::State;
 use crate::CoSimModel;
@@ -20,6 +21,8 @@ pub struct Instance<M: CoSimModel> {
     pub fmu_states: Vec<*mut FmuState<M>>,
     /// Counts of each variable's repeated warning (fmi2SetReal of an input out of range).
     pub repeats: Repeats,
+    /// The Real variables as fmi2GetReal/fmi2SetReal walk them.
+    pub reals: RealTable<M>,
 }
 
 // The raw pointers in `fmu_states` are owned boxes of this instance.
@@ -80,6 +83,7 @@ impl<M: CoSimModel> Instance<M> {
             logger,
             fmu_states: Vec::new(),
             repeats: Repeats::new(M::variables().len()),
+            reals: RealTable::of(M::variables()),
         }
     }
 

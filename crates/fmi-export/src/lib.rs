@@ -12,6 +12,7 @@ pub mod fmu_state;
 pub mod instance;
 pub mod logger;
 mod model;
+pub mod real_table;
 pub mod repeats;
 pub mod state;
 pub mod testing;

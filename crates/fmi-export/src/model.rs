@@ -33,11 +33,14 @@ pub trait CoSimModel: Sized + Clone + Send + Serialize + DeserializeOwned + 'sta
     /// get, and before doStep, only when something was set since the last call).
     fn calculate_values(&mut self, _time: f64) {}
 
-    /// Whether [`CoSimModel::do_step`] leaves the outputs up to date at `t + h` whatever
-    /// [`CoSimModel::calculate_values`] computed before it (it recomputes them from the
-    /// inputs as set). Then fmi2DoStep skips the pending calculate_values, which would be
-    /// thrown away, and the outputs count as calculated after the step.
-    const STEP_CALCULATES_VALUES: bool = false;
+    /// Whether the step leaves the outputs at `t + h` to [`CoSimModel::calculate_values`]
+    /// and evaluates what it needs itself from the inputs as set. Then fmi2DoStep calls
+    /// [`CoSimModel::do_step_current`] instead of `do_step`, without a pending
+    /// calculate_values before it (which the step would not use), and counts the outputs as
+    /// not calculated after it: the next get calculates them, from the inputs set by then
+    /// (for a model with direct feedthrough a master sets them first, so outputs computed
+    /// at the step's end from the old inputs would be thrown away).
+    const STEP_DEFERS_VALUES: bool = false;
 
     /// Checks a state restored by fmi2DeSerializeFMUstate (e.g. finite, within physical
     /// ranges) before it is accepted.
@@ -45,8 +48,16 @@ pub trait CoSimModel: Sized + Clone + Send + Serialize + DeserializeOwned + 'sta
         Ok(())
     }
 
-    /// Advance from `t` to `t + h` (`h > 0`). The hot path: must not allocate or log on success.
+    /// Advance from `t` to `t + h` (`h > 0`), the outputs at `t + h` up to date. The hot path:
+    /// must not allocate or log on success.
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), String>;
+
+    /// The step fmi2DoStep takes with [`CoSimModel::STEP_DEFERS_VALUES`]: as `do_step`, but
+    /// the outputs at `t + h` may be left to calculate_values; `current`: nothing was set
+    /// since calculate_values last ran, so what it computed from the inputs still holds.
+    fn do_step_current(&mut self, t: f64, h: f64, _current: bool) -> Result<(), String> {
+        self.do_step(t, h)
+    }
 
     /// Conditions of the step of length `h` just taken that deserve a warning once per
     /// instance, as bits: the layer logs [`CoSimModel::warning_text`] of a bit the first time

@@ -139,13 +139,17 @@ pub unsafe fn do_step<M: CoSimModel>(
                 ));
             }
         }
-        if M::STEP_CALCULATES_VALUES {
-            inst.core.dirty = false;
+        let stepped = if M::STEP_DEFERS_VALUES {
+            let current = !inst.core.dirty;
+            inst.core.model.do_step_current(inst.core.time, h, current)
         } else {
             inst.core.update();
-        }
-        match inst.core.model.do_step(inst.core.time, h) {
+            inst.core.model.do_step(inst.core.time, h)
+        };
+        match stepped {
             Ok(()) => {
+                // Left to calculate_values at the next get (or before the next step).
+                inst.core.dirty = M::STEP_DEFERS_VALUES;
                 inst.core.time = t + h;
                 inst.core.last_successful_time = inst.core.time;
                 let new = inst.core.model.step_warnings(h) & !inst.core.warned;

@@ -74,9 +74,22 @@ pub unsafe fn get_real<M: CoSimModel>(
     n: usize,
     value: *mut f64,
 ) -> fmi2Status {
-    get_values::<M, _>(c, "fmi2GetReal", vr, n, value, "Real", |k, m| match k {
-        Kind::Real(rv) => Some((rv.get)(m)),
-        _ => None,
+    call::<M>(c, "fmi2GetReal", st::GET, |inst| {
+        let vr = slice(vr, n, "vr[]")?;
+        let value = slice_mut(value, n, "value[]")?;
+        inst.core.update();
+        for (r, out) in vr.iter().zip(value.iter_mut()) {
+            match inst.reals.getter(*r) {
+                Some(get) => *out = get(&inst.core.model),
+                None => {
+                    return Err(match lookup::<M>(*r) {
+                        Ok(v) => wrong_type(v, *r, "Real"),
+                        Err(e) => e,
+                    })
+                }
+            }
+        }
+        Ok(OK)
     })
 }
 
@@ -140,40 +153,21 @@ pub unsafe fn get_string<M: CoSimModel>(
 }
 
 /// fmi2SetReal's common case, a master's every step: every entry a Real that may be set in
-/// this state, finite and within its declared range. Checked without building a message (or
-/// looking the table up per entry) and then applied, with the effect of [`set_values`]; false
-/// (nothing changed) when any entry is not that plain, for the full path to check again,
-/// warn or refuse with its reason.
+/// this state, finite and within its declared range ([`crate::real_table`]). Checked without
+/// building a message and then applied, with the effect of [`set_values`]; false (nothing
+/// changed) when any entry is not that plain, for the full path to check again, warn or
+/// refuse with its reason.
 fn set_reals_plain<M: CoSimModel>(inst: &mut Instance<M>, vr: &[u32], value: &[f64]) -> bool {
-    let vars = M::variables();
-    let after_init = !matches!(
-        inst.core.state,
-        State::Instantiated | State::InitializationMode
-    );
-    let plain = vr.iter().zip(value).all(|(&r, &x)| {
-        vars.get(r as usize).is_some_and(|v| match &v.kind {
-            Kind::Real(rv) => {
-                let settable = if after_init {
-                    v.is_settable_after_init()
-                } else {
-                    v.is_settable()
-                };
-                settable
-                    && rv.set.is_some()
-                    && x.is_finite()
-                    && !rv.min.is_some_and(|m| x < m)
-                    && !rv.max.is_some_and(|m| x > m)
-            }
-            _ => false,
-        })
-    });
+    let state = inst.core.state;
+    let plain = vr
+        .iter()
+        .zip(value)
+        .all(|(&r, &x)| inst.reals.plain_setter(r, x, state).is_some());
     if !plain {
         return false;
     }
     for (&r, &x) in vr.iter().zip(value) {
-        if let Kind::Real(model_description::RealVar { set: Some(set), .. }) =
-            &vars[r as usize].kind
-        {
+        if let Some(set) = inst.reals.plain_setter(r, x, state) {
             set(&mut inst.core.model, x);
         }
     }

@@ -1,0 +1,80 @@
+//! The Real variables in the compact form that fmi2GetReal and fmi2SetReal walk at every
+//! communication step: per value reference the accessor (8 bytes), and for a set what its
+//! plain case needs (the setter, the range, whether the state allows it), instead of the
+//! whole declaration ([`model_description::Variable`], a few cache lines each). Built from
+//! the declaration at fmi2Instantiate: one source of truth still.
+
+use crate::state::State;
+use model_description::{Kind, Variable};
+
+/// What the plain fmi2SetReal of one variable needs.
+pub struct RealSet<M> {
+    pub set: fn(&mut M, f64),
+    /// The declared range (infinite where none is declared).
+    pub min: f64,
+    pub max: f64,
+    /// Settable before initialisation ends, and after (inputs, tunable parameters).
+    pub before_init_end: bool,
+    pub after_init: bool,
+}
+
+impl<M> Clone for RealSet<M> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<M> Copy for RealSet<M> {}
+
+pub struct RealTable<M> {
+    /// Per value reference: the getter of a Real, None for another type.
+    get: Vec<Option<fn(&M) -> f64>>,
+    /// Per value reference: the set of a settable Real with a setter, else None.
+    set: Vec<Option<RealSet<M>>>,
+}
+
+impl<M> RealTable<M> {
+    pub fn of(vars: &[Variable<M>]) -> Self {
+        let get = vars
+            .iter()
+            .map(|v| match &v.kind {
+                Kind::Real(r) => Some(r.get),
+                _ => None,
+            })
+            .collect();
+        let set = vars
+            .iter()
+            .map(|v| match &v.kind {
+                Kind::Real(r) if v.is_settable() => r.set.map(|set| RealSet {
+                    set,
+                    min: r.min.unwrap_or(f64::NEG_INFINITY),
+                    max: r.max.unwrap_or(f64::INFINITY),
+                    before_init_end: true,
+                    after_init: v.is_settable_after_init(),
+                }),
+                _ => None,
+            })
+            .collect();
+        RealTable { get, set }
+    }
+
+    /// The getter of Real `vr`, None if `vr` is unknown or not a Real.
+    #[inline]
+    pub fn getter(&self, vr: u32) -> Option<fn(&M) -> f64> {
+        self.get.get(vr as usize).copied().flatten()
+    }
+
+    /// The setter of Real `vr` if setting it to `x` in `state` is plain: allowed, finite
+    /// and within the declared range (anything else is for the full check to say).
+    #[inline]
+    pub fn plain_setter(&self, vr: u32, x: f64, state: State) -> Option<fn(&mut M, f64)> {
+        let s = self.set.get(vr as usize).copied().flatten()?;
+        let allowed = if matches!(state, State::Instantiated | State::InitializationMode) {
+            s.before_init_end
+        } else {
+            s.after_init
+        };
+        // NaN fails both comparisons; the infinities fail one bound or the other, unless
+        // that bound is itself infinite: so test finiteness too.
+        (allowed && x.is_finite() && x >= s.min && x <= s.max).then_some(s.set)
+    }
+}
