@@ -63,6 +63,13 @@ impl<M> RealTable<M> {
         self.get.get(vr as usize).copied().flatten()
     }
 
+    /// The setter of Real `vr`, if it has one (whether the value is plain is
+    /// [`RealTable::plain_setter`]'s question).
+    #[inline]
+    pub fn setter(&self, vr: u32) -> Option<fn(&mut M, f64)> {
+        self.set.get(vr as usize).copied().flatten().map(|s| s.set)
+    }
+
     /// The setter of Real `vr` if setting it to `x` in `state` is plain: allowed, finite
     /// and within the declared range (anything else is for the full check to say).
     #[inline]

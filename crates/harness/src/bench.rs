@@ -8,7 +8,10 @@
 //! its commands in the fmi2GetReal after its inputs are set: direct feedthrough). It is
 //! measured twice: in the campaign as the paper runs it (every point recorded, which its
 //! metrics need) and in a second run of the campaign recording every 10th point (issue 12's
-//! definition), where the points between read only the outputs the other FMU takes.
+//! definition), where the points between read only the outputs the other FMU takes; and a
+//! third time so recorded with every get/set call timed too, for the master's own part: the
+//! loop less the doSteps and less the time inside the get/set calls (an upper bound: the
+//! extra clock readings fall partly in it).
 
 use crate::cosim::{Fmus, Percentiles};
 use crate::error::Result;
@@ -77,17 +80,27 @@ pub struct BenchRow {
     pub master_us_per_step: f64,
     /// Every [`RECORD_EVERY`]-th point recorded.
     pub master_us_per_step_sparse: f64,
+    /// Of that, the master's own work: less the time inside the FMUs' get/set calls.
+    pub master_own_us_per_step_sparse: f64,
     pub plant: Percentiles,
     pub controller: Percentiles,
 }
 
-/// The master's cost per communication step over a campaign, us.
+/// The master's cost per communication step over a campaign, us: the loop less the
+/// doSteps, and less the get/set calls where they were timed.
 fn master_us(c: &Campaign) -> f64 {
     let steps: usize = c.runs.iter().map(|r| r.timing.steps).sum();
     let t: f64 = c
         .runs
         .iter()
-        .map(|r| r.timing.loop_s - r.timing.controller_do_step_s - r.timing.plant_do_step_s)
+        .map(|r| {
+            let t = &r.timing;
+            t.loop_s
+                - t.controller_do_step_s
+                - t.plant_do_step_s
+                - t.controller_exchange_s
+                - t.plant_exchange_s
+        })
         .sum();
     t / steps.max(1) as f64 * 1e6
 }
@@ -104,13 +117,15 @@ pub fn run(fmus: &Fmus) -> Result<Vec<BenchRow>> {
                     s.plant.insert(k.clone(), *v);
                 }
             }
-            let opts = |record_every| CampaignOptions {
+            let opts = |record_every, time_exchange| CampaignOptions {
                 jobs: 1,
                 record_every,
+                time_exchange,
                 ..Default::default()
             };
-            let c = run_many_with(&scenarios, fmus, &opts(1))?;
-            let sparse = run_many_with(&scenarios, fmus, &opts(RECORD_EVERY))?;
+            let c = run_many_with(&scenarios, fmus, &opts(1, false))?;
+            let sparse = run_many_with(&scenarios, fmus, &opts(RECORD_EVERY, false))?;
+            let timed = run_many_with(&scenarios, fmus, &opts(RECORD_EVERY, true))?;
             let s = report::summary(&c);
             let steps: usize = c.runs.iter().map(|r| r.timing.steps).sum();
             let per = |f: fn(&crate::cosim::StepTiming) -> f64| {
@@ -123,6 +138,7 @@ pub fn run(fmus: &Fmus) -> Result<Vec<BenchRow>> {
                 controller_us_per_step: per(|t| t.controller_do_step_s),
                 master_us_per_step: master_us(&c),
                 master_us_per_step_sparse: master_us(&sparse),
+                master_own_us_per_step_sparse: master_us(&timed),
                 plant: s.do_step_timing.plant,
                 controller: s.do_step_timing.controller,
             })
@@ -158,13 +174,13 @@ pub fn table(rows: &[BenchRow]) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "| solver | real-time factor (campaign, 1 core) | plant doStep us/step | plant p99.9 / max us | controller doStep us/step | controller p99.9 / max us | master us/step, every point recorded | master us/step, every {RECORD_EVERY}th point recorded |"
+        "| solver | real-time factor (campaign, 1 core) | plant doStep us/step | plant p99.9 / max us | controller doStep us/step | controller p99.9 / max us | master us/step, every point recorded | master us/step, every {RECORD_EVERY}th point recorded (own, less the FMUs' get/set) |"
     );
     let _ = writeln!(s, "|---|---|---|---|---|---|---|---|");
     for r in rows {
         let _ = writeln!(
             s,
-            "| {} | {:.0} | {:.2} | {:.1} / {:.0} | {:.2} | {:.1} / {:.0} | {:.2} | {:.2} |",
+            "| {} | {:.0} | {:.2} | {:.1} / {:.0} | {:.2} | {:.1} / {:.0} | {:.2} | {:.2} ({:.2}) |",
             r.solver,
             r.real_time_factor,
             r.plant_us_per_step,
@@ -174,7 +190,8 @@ pub fn table(rows: &[BenchRow]) -> String {
             r.controller.p99_9_us,
             r.controller.max_us,
             r.master_us_per_step,
-            r.master_us_per_step_sparse
+            r.master_us_per_step_sparse,
+            r.master_own_us_per_step_sparse
         );
     }
     s

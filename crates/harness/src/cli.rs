@@ -332,6 +332,7 @@ fn campaign_options(common: &Common) -> Result<CampaignOptions> {
             None
         },
         record_every: 1,
+        time_exchange: false,
     })
 }
 
@@ -403,7 +404,8 @@ pub fn main_with(cli: Cli) -> Result<()> {
                 crate::bench::load_average()
             );
             println!(
-                "master: the loop less the two doSteps (its own work, fmi2Get/SetReal and what the FMUs do in them); \
+                "master: the loop less the two doSteps (its own work, fmi2Get/SetReal and what the FMUs do in them, \
+                 e.g. the controller's commands, computed in its fmi2GetReal after its inputs are set); \
                  the paper's campaign records every point, the last column every {}th\n",
                 crate::bench::RECORD_EVERY
             );

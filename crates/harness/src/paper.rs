@@ -271,6 +271,8 @@ pub struct CampaignOptions {
     /// Record every N-th point only (`RunOptions::record_every`; 0 or 1: every point, which
     /// the metrics need).
     pub record_every: usize,
+    /// Time the get/set calls too (`RunOptions::time_exchange`).
+    pub time_exchange: bool,
 }
 
 #[derive(Debug, Clone)]
@@ -336,6 +338,7 @@ pub fn run_many_with(
         progress: bar.clone(),
         fmu_debug_log: opts.fmu_debug_log,
         record_every: opts.record_every,
+        time_exchange: opts.time_exchange,
     };
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)

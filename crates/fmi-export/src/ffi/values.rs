@@ -167,7 +167,7 @@ fn set_reals_plain<M: CoSimModel>(inst: &mut Instance<M>, vr: &[u32], value: &[f
         return false;
     }
     for (&r, &x) in vr.iter().zip(value) {
-        if let Some(set) = inst.reals.plain_setter(r, x, state) {
+        if let Some(set) = inst.reals.setter(r) {
             set(&mut inst.core.model, x);
         }
     }

@@ -70,6 +70,17 @@ impl CoSim {
         self.sys.set_record_every(n)
     }
 
+    /// Time the get/set calls too ([`System::set_time_exchange`]).
+    pub fn set_time_exchange(&mut self, on: bool) {
+        self.sys.set_time_exchange(on)
+    }
+
+    /// Wall time inside the get/set calls so far: (controller, plant), s.
+    pub fn exchange_seconds(&self) -> (f64, f64) {
+        let s = self.sys.exchange_seconds();
+        (s[CONTROLLER], s[PLANT])
+    }
+
     /// Whether every value is current at this point ([`CoSim::set_record_every`]).
     pub fn recorded_point(&self) -> bool {
         self.sys.recorded_point()

@@ -23,6 +23,9 @@ pub struct RunOptions {
     /// metrics need; `harness bench` measures the master at 10). Between them the master
     /// reads only the outputs the other FMU takes ([`CoSim::set_record_every`]).
     pub record_every: usize,
+    /// Time the get/set calls of the loop too ([`StepTiming::controller_exchange_s`]), at
+    /// the cost of two clock readings per call.
+    pub time_exchange: bool,
 }
 
 /// One recorded variable: `controller.<name>`, `plant.<name>` or a signal (for a scenario,
@@ -58,6 +61,10 @@ pub struct StepTiming {
     /// Inside the controller's and the plant's fmi2DoStep, s.
     pub controller_do_step_s: f64,
     pub plant_do_step_s: f64,
+    /// Inside the controller's and the plant's get/set calls in the loop, s (0 unless
+    /// [`RunOptions::time_exchange`]).
+    pub controller_exchange_s: f64,
+    pub plant_exchange_s: f64,
     /// The distribution of one fmi2DoStep's wall time, per FMU.
     pub controller_do_step: Percentiles,
     pub plant_do_step: Percentiles,
@@ -232,6 +239,9 @@ trait Stream {
     fn steps_done(&self) -> usize;
     fn step(&mut self) -> Result<()>;
     fn set_record_every(&mut self, n: usize);
+    fn set_time_exchange(&mut self, on: bool);
+    /// (controller, plant) get/set wall time, s.
+    fn exchange_seconds(&self) -> (f64, f64);
     fn recorded_point(&self) -> bool;
     fn channels(&self) -> Vec<Channel>;
     /// Every recorded value at the current point, in the order of `channels`.
@@ -258,6 +268,12 @@ impl Stream for CoSim {
     }
     fn set_record_every(&mut self, n: usize) {
         CoSim::set_record_every(self, n)
+    }
+    fn set_time_exchange(&mut self, on: bool) {
+        CoSim::set_time_exchange(self, on)
+    }
+    fn exchange_seconds(&self) -> (f64, f64) {
+        CoSim::exchange_seconds(self)
     }
     fn recorded_point(&self) -> bool {
         CoSim::recorded_point(self)
@@ -295,6 +311,12 @@ impl Stream for System {
     fn set_record_every(&mut self, n: usize) {
         System::set_record_every(self, n)
     }
+    fn set_time_exchange(&mut self, on: bool) {
+        System::set_time_exchange(self, on)
+    }
+    fn exchange_seconds(&self) -> (f64, f64) {
+        (System::exchange_seconds(self).iter().sum(), 0.0)
+    }
     fn recorded_point(&self) -> bool {
         System::recorded_point(self)
     }
@@ -327,6 +349,7 @@ fn record(scenario: &Scenario, cs: &mut impl Stream, opts: &RunOptions) -> Resul
     let width = channels.len();
     let every = opts.record_every.max(1);
     cs.set_record_every(every);
+    cs.set_time_exchange(opts.time_exchange);
     let points = n / every + 2;
     let mut rows = vec![0.0; points * width];
     let mut time = Vec::with_capacity(points);
@@ -357,11 +380,14 @@ fn record(scenario: &Scenario, cs: &mut impl Stream, opts: &RunOptions) -> Resul
     drop(rows);
     let (controller_do_step_s, plant_do_step_s) = cs.do_step_seconds();
     let (controller_do_step, plant_do_step) = cs.do_step_percentiles();
+    let (controller_exchange_s, plant_exchange_s) = cs.exchange_seconds();
     let timing = StepTiming {
         steps: n,
         loop_s,
         controller_do_step_s,
         plant_do_step_s,
+        controller_exchange_s,
+        plant_exchange_s,
         controller_do_step,
         plant_do_step,
     };

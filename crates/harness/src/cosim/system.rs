@@ -139,6 +139,21 @@ pub struct System {
     /// Points recorded: every `record_every`-th and the last; at the others only the
     /// outputs something reads are read ([`System::set_record_every`]).
     record_every: usize,
+    /// Time the get/set calls too ([`System::set_time_exchange`]): per component, s.
+    time_exchange: bool,
+    exchange_s: Vec<f64>,
+}
+
+/// Runs `f`, adding its wall time to `acc` when `on`.
+#[inline]
+fn timed<R>(on: bool, acc: &mut f64, f: impl FnOnce() -> R) -> R {
+    if !on {
+        return f();
+    }
+    let t0 = Instant::now();
+    let r = f();
+    *acc += t0.elapsed().as_secs_f64();
+    r
 }
 
 const _: fn() = || {
@@ -359,6 +374,8 @@ impl System {
             do_step_times: vec![Histogram::default(); count],
             stamps: vec![Instant::now(); count + 1],
             record_every: 1,
+            time_exchange: false,
+            exchange_s: vec![0.0; count],
             sides,
         };
         if setup.signal_derivatives {
@@ -499,23 +516,33 @@ impl System {
                 };
                 self.sides[c].in_vals[i] = x;
             }
-            self.sides[c].write_inputs()?;
+            let side = &mut self.sides[c];
+            timed(self.time_exchange, &mut self.exchange_s[c], || {
+                side.write_inputs()
+            })?;
             if !self.deriv_vrs[c].is_empty() {
                 for (d, &j) in self.deriv_now[c].iter_mut().zip(&self.deriv_signals[c]) {
                     *d = self.signals[j].rate(t);
                 }
-                self.sides[c].inst.set_real_input_derivatives(
+                let side = &mut self.sides[c];
+                let (vrs, orders, now) = (
                     &self.deriv_vrs[c],
                     &self.deriv_orders[c],
                     &self.deriv_now[c],
-                )?;
+                );
+                timed(self.time_exchange, &mut self.exchange_s[c], || {
+                    side.inst.set_real_input_derivatives(vrs, orders, now)
+                })?;
             }
             if self.order.reread[c] {
-                if full {
-                    self.sides[c].read_outputs()?;
-                } else {
-                    self.sides[c].read_linked()?;
-                }
+                let side = &mut self.sides[c];
+                timed(self.time_exchange, &mut self.exchange_s[c], || {
+                    if full {
+                        side.read_outputs()
+                    } else {
+                        side.read_linked()
+                    }
+                })?;
             }
         }
         Ok(())
@@ -548,11 +575,14 @@ impl System {
         for k in 0..self.order.step.len() {
             let c = self.order.step[k];
             if self.order.early[c] {
-                if full {
-                    self.sides[c].read_outputs()?;
-                } else {
-                    self.sides[c].read_linked()?;
-                }
+                let side = &mut self.sides[c];
+                timed(self.time_exchange, &mut self.exchange_s[c], || {
+                    if full {
+                        side.read_outputs()
+                    } else {
+                        side.read_linked()
+                    }
+                })?;
             }
         }
         self.evaluate_sources();
@@ -568,6 +598,18 @@ impl System {
     /// per component), and the other outputs ([`System::values`]) keep their last values.
     pub fn set_record_every(&mut self, n: usize) {
         self.record_every = n.max(1);
+    }
+
+    /// Time every get/set call too ([`System::exchange_seconds`]): a clock reading before
+    /// and after each, which costs the master about as much as a short call (for the bench).
+    pub fn set_time_exchange(&mut self, on: bool) {
+        self.time_exchange = on;
+    }
+
+    /// Wall time inside each component's get/set calls in the loop so far (listed order;
+    /// 0 unless [`System::set_time_exchange`]), s.
+    pub fn exchange_seconds(&self) -> &[f64] {
+        &self.exchange_s
     }
 
     /// Whether the current point is recorded (every `record_every`-th, and the last): its
