@@ -1,7 +1,9 @@
 //! A one-entry memo of a pure function of `f64`s, keyed by their bits.
 //!
-//! doStep evaluates the control law twice per 1 ms step: at the sample instant it processes
-//! (the inputs just set) and at the pending instant it ends on. Between the pending
+//! `CoSimModel::do_step` (the model stepped directly, as the system model does) evaluates the
+//! control law twice per 1 ms step: at the sample instant it processes (the inputs just set)
+//! and at the pending instant it ends on. (Through the FMI layer each instant is evaluated
+//! once, pending.rs; there the memos rarely hit.) Between the pending
 //! evaluation and the next step's first one the demand filters do not move, so what depends
 //! only on their states and the parameters (the cylinder kinematics, the inverse dynamics,
 //! the filter discretisation) is the same computation on the same numbers; and within a
