@@ -25,9 +25,12 @@ impl<M> Clone for RealSet<M> {
 }
 impl<M> Copy for RealSet<M> {}
 
+/// A Real variable's getter.
+pub type RealGet<M> = fn(&M) -> f64;
+
 pub struct RealTable<M> {
     /// Per value reference: the getter of a Real, None for another type.
-    get: Vec<Option<fn(&M) -> f64>>,
+    get: Vec<Option<RealGet<M>>>,
     /// Per value reference: the set of a settable Real with a setter, else None.
     set: Vec<Option<RealSet<M>>>,
 }
@@ -59,7 +62,7 @@ impl<M> RealTable<M> {
 
     /// The getter of Real `vr`, None if `vr` is unknown or not a Real.
     #[inline]
-    pub fn getter(&self, vr: u32) -> Option<fn(&M) -> f64> {
+    pub fn getter(&self, vr: u32) -> Option<RealGet<M>> {
         self.get.get(vr as usize).copied().flatten()
     }
 

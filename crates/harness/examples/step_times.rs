@@ -3,8 +3,9 @@
 //! the campaign times them, then the first steps and the slowest ones printed with their
 //! index, and the maximum after a warm-up. A step that is slow in every run (the same index)
 //! is the FMU's; one that moves between runs is the machine (preemption, interrupts).
-//! `target/release/examples/step_times sine-1-fpvc [warm-up steps]`, e.g. under
-//! `taskset -c 1 chrt -f 10` for a pinned, real-time priority run.
+//! `target/release/examples/step_times sine-1-fpvc [warm-up steps] [plant-param=value]...`
+//! (e.g. `solver.method=2 solver.tolerance=1e-4`), under `taskset -c 1 chrt -f 10` for a
+//! pinned run at real-time priority.
 
 use harness::cosim::{default_fmu_dir, CoSim, Fmus};
 use harness::paper;
@@ -15,10 +16,16 @@ fn main() {
     let warm_up: usize = args
         .next()
         .map_or(100, |s| s.parse().expect("warm-up steps"));
-    let scenario = paper::built_in()
+    let mut scenario = paper::built_in()
         .into_iter()
         .find(|s| s.name == name)
         .unwrap_or_else(|| panic!("no built-in scenario {name}"));
+    for a in args {
+        let (k, v) = a.split_once('=').expect("plant-param=value");
+        scenario
+            .plant
+            .insert(k.to_string(), v.parse().expect("a number"));
+    }
     let fmus = Fmus::load(&default_fmu_dir()).expect("the packaged FMUs (cargo xtask fmu)");
     let mut cs = CoSim::new(&scenario, &fmus).expect("a co-simulation");
     let n = cs.steps();
