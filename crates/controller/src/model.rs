@@ -26,6 +26,7 @@ use crate::load_estimate::{self, LoadEstimate};
 use crate::load_prediction::{cylinder_forces, HAND_FORCE_LIMIT};
 use crate::memo::{force_key, prediction_key, Memos};
 use crate::params::{Mode, Params, PiGains, JOINTS};
+use crate::pending::Pending;
 use crate::pressure_rate::PressureRate;
 use fmi_export::CoSimModel;
 use model_description::{Kind, ModelInfo, Variable};
@@ -36,6 +37,9 @@ use std::sync::OnceLock;
 use crate::inputs::InputsAt;
 pub use crate::inputs::{InputDerivatives, Inputs, INPUT_COUNT, MAX_INPUT_DERIVATIVE_ORDER};
 use crate::variables::INFO;
+
+// The checks of a restored state and of the parameters.
+mod checks;
 
 /// Relative tolerance (in sample periods) for deciding that a time is a sample instant.
 const INSTANT_TOLERANCE: f64 = 1e-9;
@@ -101,12 +105,16 @@ pub struct Controller {
     /// Memos of what the pending evaluation and the next step's first share (memo.rs).
     #[serde(skip)]
     memos: Memos,
+    /// The evaluation calculate_values made of the pending instant (pending.rs).
+    #[serde(skip)]
+    pending: Pending<Evaluation>,
 }
 /// [`CoSimModel::step_warnings`] bit: a VPVC step over several samples without demand
 /// derivatives.
 pub const WARN_HELD_DEMAND: u32 = 1;
 
 /// One evaluation at a sample instant: the outputs and what advancing the states needs.
+#[derive(Clone, Copy)]
 struct Evaluation {
     outputs: Outputs,
     demand: [f64; 2],
@@ -152,6 +160,7 @@ impl Controller {
             input_derivatives: [InputDerivatives::default(); INPUT_COUNT],
             filter_input: [0.0; 2],
             memos: Memos::default(),
+            pending: Pending::default(),
         };
         c.initialise(start_time);
         c
@@ -170,6 +179,7 @@ impl Controller {
             self.filter_input[i] = u;
         }
         self.pi = [ValvePi::default(); 2];
+        self.pending = Pending::default();
         self.load_estimate = LoadEstimate::default();
         self.pressure_rate = PressureRate::default();
         let ps = self.evaluate(start_time).outputs.supply_pressure_prediction;
@@ -418,8 +428,8 @@ impl Controller {
 
     /// Process the pending sample instant, sample `j` of the `n` in this step whose filter
     /// ramps start at `ramp_start`: outputs, then advance every state by Ts.
-    fn sample(&mut self, j: u64, n: u64, ramp_start: [f64; 2]) {
-        let ev = self.evaluate(self.next_sample_time());
+    fn sample(&mut self, j: u64, n: u64, ramp_start: [f64; 2], kept: Option<Evaluation>) {
+        let ev = kept.unwrap_or_else(|| self.evaluate(self.next_sample_time()));
         self.outputs = ev.outputs;
         let ts = self.params.sample_period;
         let f = self.params.filter_frequency;
@@ -476,61 +486,6 @@ impl Controller {
         &mut self.filters
     }
 
-    /// Refuses discrete states that no sequence of legal calls can produce (a restored FMU
-    /// state with them would step into overflowing predictions), by the bounds the running
-    /// controller keeps: filtered angles outside the clamped joint range, filter derivatives
-    /// beyond what any demand within that range can give at any bandwidth the declaration
-    /// allows (bounded-input bounds of wc^3/(s+wc)^3: |velocity| <= 0.27 span wc and
-    /// |acceleration| <= 0.62 span wc^2; 2 span wc and 2 span wc^2 with wc at the declared
-    /// maximum of `demand_filter.bandwidth`, which is tunable: a state saved before it was
-    /// tuned down still restores), integrators beyond their limit, the dPS/dt memory beyond
-    /// its bound ([`PressureRate::check`]), a filter input outside the joint range.
-    pub fn check_reachable(&self) -> Result<(), String> {
-        let wc = 2.0 * std::f64::consts::PI * max_filter_frequency();
-        for ((f, k), joint) in self.filters.iter().zip(&self.kinematics).zip(JOINTS) {
-            let (lo, hi) = k.angle_range;
-            let span = hi - lo;
-            let tol = 1e-9 * span;
-            let [q, qd, qdd] = f.z;
-            if q < lo - tol
-                || q > hi + tol
-                || qd.abs() > 2.0 * span * wc
-                || qdd.abs() > 2.0 * span * wc * wc
-            {
-                return Err(format!("{joint} demand filter state {:?} cannot be reached from the joint range {lo}..{hi} rad", f.z));
-            }
-        }
-        if self
-            .pi
-            .iter()
-            .any(|pi| pi.integral.abs() > crate::feedback::INTEGRAL_LIMIT)
-        {
-            return Err("a valve integrator is beyond its limit".into());
-        }
-        self.pressure_rate
-            .check(self.params.supply_pressure_max, self.params.sample_period)?;
-        self.load_estimate.check(&self.params.load_estimate)?;
-        for (u, k) in self.filter_input.iter().zip(&self.kinematics) {
-            if k.clamp_angle(*u) != *u {
-                return Err(format!(
-                    "demand filter input {u} rad is outside the joint range {:?}",
-                    k.angle_range
-                ));
-            }
-        }
-        Ok(())
-    }
-
-    /// Every parameter within its declaration (the FMI layer refuses other values; this
-    /// guards direct users of the rlib and restored states), the rules between them
-    /// ([`crate::params::RULES`]), and the mountings ([`Params::check_arm_model`]).
-    pub fn check_parameters(&self) -> Result<(), String> {
-        model_description::check_parameters(Self::variables(), INFO.enumerations, self)
-            .map_err(|e| format!("parameter {e}"))?;
-        model_description::check_rules(Self::variables(), self, crate::params::RULES)?;
-        self.params.check_arm_model()
-    }
-
     /// The cylinder kinematics in use.
     pub fn kinematics(&self) -> &[JointKinematics; 2] {
         &self.kinematics
@@ -554,10 +509,6 @@ impl CoSimModel for Controller {
     fn new() -> Self {
         Controller::with(Params::default(), crate::variables::start_inputs(), 0.0)
     }
-
-    /// do_step evaluates each instant it processes, and the pending one at its end, from the
-    /// inputs as set; what calculate_values held before never reaches an output.
-    const STEP_CALCULATES_VALUES: bool = true;
 
     fn setup_experiment(&mut self, start_time: f64, _tolerance: Option<f64>) {
         self.start_time = start_time;
@@ -595,7 +546,9 @@ impl CoSimModel for Controller {
 
     fn calculate_values(&mut self, time: f64) {
         if (time - self.next_sample_time()).abs() <= self.tolerance() {
-            self.outputs = self.evaluate(time).outputs;
+            let ev = self.evaluate(time);
+            self.outputs = ev.outputs;
+            self.pending.keep(self.next_sample, ev);
         }
     }
 
@@ -612,6 +565,26 @@ impl CoSimModel for Controller {
     }
 
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
+        self.advance(t, h, false, true)
+    }
+
+    /// do_step_current evaluates each instant it processes (or takes calculate_values'
+    /// evaluation of the first, when nothing was set since), and leaves the pending one at its
+    /// end to calculate_values: a master sets the inputs there before it reads the commands
+    /// (direct feedthrough), so an evaluation from the inputs of the step's start would be
+    /// thrown away.
+    const STEP_DEFERS_VALUES: bool = true;
+
+    fn do_step_current(&mut self, t: f64, h: f64, current: bool) -> Result<(), String> {
+        self.advance(t, h, current, false)
+    }
+}
+
+impl Controller {
+    /// Processes every instant in `[t, t + h)` (module docs): the first from the kept
+    /// evaluation if `current` (nothing set since calculate_values made it); with
+    /// `end_values`, the outputs of the instant it ends on, if it ends on one.
+    fn advance(&mut self, t: f64, h: f64, current: bool, end_values: bool) -> Result<(), String> {
         let end = t + h;
         let tol = self.tolerance();
         // Every step leaves the next instant at or after its end, so a counter that lags the
@@ -625,10 +598,11 @@ impl CoSimModel for Controller {
         }
         let n = self.samples_before(end);
         let ramp_start = self.filter_input;
+        let mut kept = self.pending.take(self.next_sample).filter(|_| current);
         for j in 0..n {
-            self.sample(j, n, ramp_start);
+            self.sample(j, n, ramp_start, kept.take());
         }
-        if (end - self.next_sample_time()).abs() <= tol {
+        if end_values && (end - self.next_sample_time()).abs() <= tol {
             self.outputs = self.evaluate(end).outputs;
         }
         self.communication_point = end;

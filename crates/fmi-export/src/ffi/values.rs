@@ -56,8 +56,12 @@ unsafe fn get_values<M: CoSimModel, T>(
         let vr = slice(vr, n, "vr[]")?;
         let value = slice_mut(value, n, "value[]")?;
         inst.core.update();
+        // The table once per call, not per entry (each look-up goes through its OnceLock).
+        let vars = M::variables();
         for (r, out) in vr.iter().zip(value.iter_mut()) {
-            let v = lookup::<M>(*r)?;
+            let v = vars
+                .get(*r as usize)
+                .ok_or_else(|| format!("unknown value reference {r}"))?;
             *out = read(&v.kind, &inst.core.model).ok_or_else(|| wrong_type(v, *r, wanted))?;
         }
         Ok(OK)
@@ -70,9 +74,22 @@ pub unsafe fn get_real<M: CoSimModel>(
     n: usize,
     value: *mut f64,
 ) -> fmi2Status {
-    get_values::<M, _>(c, "fmi2GetReal", vr, n, value, "Real", |k, m| match k {
-        Kind::Real(rv) => Some((rv.get)(m)),
-        _ => None,
+    call::<M>(c, "fmi2GetReal", st::GET, |inst| {
+        let vr = slice(vr, n, "vr[]")?;
+        let value = slice_mut(value, n, "value[]")?;
+        inst.core.update();
+        for (r, out) in vr.iter().zip(value.iter_mut()) {
+            match inst.reals.getter(*r) {
+                Some(get) => *out = get(&inst.core.model),
+                None => {
+                    return Err(match lookup::<M>(*r) {
+                        Ok(v) => wrong_type(v, *r, "Real"),
+                        Err(e) => e,
+                    })
+                }
+            }
+        }
+        Ok(OK)
     })
 }
 
@@ -135,6 +152,31 @@ pub unsafe fn get_string<M: CoSimModel>(
     })
 }
 
+/// fmi2SetReal's common case, a master's every step: every entry a Real that may be set in
+/// this state, finite and within its declared range ([`crate::real_table`]). Checked without
+/// building a message and then applied, with the effect of [`set_values`]; false (nothing
+/// changed) when any entry is not that plain, for the full path to check again, warn or
+/// refuse with its reason.
+fn set_reals_plain<M: CoSimModel>(inst: &mut Instance<M>, vr: &[u32], value: &[f64]) -> bool {
+    let state = inst.core.state;
+    let plain = vr
+        .iter()
+        .zip(value)
+        .all(|(&r, &x)| inst.reals.plain_setter(r, x, state).is_some());
+    if !plain {
+        return false;
+    }
+    for (&r, &x) in vr.iter().zip(value) {
+        if let Some(set) = inst.reals.setter(r) {
+            set(&mut inst.core.model, x);
+        }
+    }
+    if !vr.is_empty() {
+        inst.core.dirty = true;
+    }
+    true
+}
+
 /// Validates every value first, then writes them all: a refused call changes nothing.
 unsafe fn set_values<M: CoSimModel, T: Copy>(
     inst: &mut Instance<M>,
@@ -170,6 +212,9 @@ pub unsafe fn set_real<M: CoSimModel>(
     call::<M>(c, "fmi2SetReal", st::SET, |inst| {
         let vr = slice(vr, n, "vr[]")?;
         let value = slice(value, n, "value[]")?;
+        if set_reals_plain(inst, vr, value) {
+            return Ok(OK);
+        }
         set_values(
             inst,
             vr,

@@ -4,13 +4,16 @@
 //! system ([`super::CoSim`]), an SSP another ([`crate::ssp`]).
 
 use super::order::{self, Order};
-use super::run::{Channel, Histogram};
+use super::run::Histogram;
 use super::side::Side;
 use super::{Law, Parameters, TimeFunction};
 use crate::error::{Error, Result};
 use crate::fmu::{Causality, Fmu};
 use std::sync::Arc;
 use std::time::Instant;
+
+// The accessors of the current point and of what the run measured.
+mod access;
 
 /// A variable of one component: (component index, variable name).
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -134,6 +137,26 @@ pub struct System {
     do_step_s: Vec<f64>,
     /// Per component: the distribution of one fmi2DoStep's wall time.
     do_step_times: Vec<Histogram>,
+    /// The clock before the first doStep of a step and after each (in stepping order).
+    stamps: Vec<Instant>,
+    /// Points recorded: every `record_every`-th and the last; at the others only the
+    /// outputs something reads are read ([`System::set_record_every`]).
+    record_every: usize,
+    /// Time the get/set calls too ([`System::set_time_exchange`]): per component, s.
+    time_exchange: bool,
+    exchange_s: Vec<f64>,
+}
+
+/// Runs `f`, adding its wall time to `acc` when `on`.
+#[inline]
+fn timed<R>(on: bool, acc: &mut f64, f: impl FnOnce() -> R) -> R {
+    if !on {
+        return f();
+    }
+    let t0 = Instant::now();
+    let r = f();
+    *acc += t0.elapsed().as_secs_f64();
+    r
 }
 
 const _: fn() = || {
@@ -352,6 +375,10 @@ impl System {
             k: 0,
             do_step_s: vec![0.0; count],
             do_step_times: vec![Histogram::default(); count],
+            stamps: vec![Instant::now(); count + 1],
+            record_every: 1,
+            time_exchange: false,
+            exchange_s: vec![0.0; count],
             sides,
         };
         if setup.signal_derivatives {
@@ -367,6 +394,20 @@ impl System {
                     }
                 }
             }
+        }
+        // The outputs read at every point: the sources of inputs, and the elements' reads.
+        let linked: Vec<(usize, usize)> = sys
+            .feeds
+            .iter()
+            .flatten()
+            .filter_map(|&(_, src)| match src {
+                Source::Output(d, o) => Some((d, o)),
+                _ => None,
+            })
+            .chain(sys.law_reads.iter().flatten().copied())
+            .collect();
+        for (d, o) in linked {
+            sys.sides[d].link_output(o);
         }
         sys.initialise(setup)?;
         // The exchange at t = 0: every output was read on leaving initialisation.
@@ -467,6 +508,7 @@ impl System {
     #[inline]
     fn settle(&mut self) -> Result<()> {
         let t = self.time();
+        let full = self.recorded_point();
         for k in 0..self.order.step.len() {
             let c = self.order.step[k];
             for &(i, src) in &self.feeds[c] {
@@ -477,19 +519,33 @@ impl System {
                 };
                 self.sides[c].in_vals[i] = x;
             }
-            self.sides[c].write_inputs()?;
+            let side = &mut self.sides[c];
+            timed(self.time_exchange, &mut self.exchange_s[c], || {
+                side.write_inputs()
+            })?;
             if !self.deriv_vrs[c].is_empty() {
                 for (d, &j) in self.deriv_now[c].iter_mut().zip(&self.deriv_signals[c]) {
                     *d = self.signals[j].rate(t);
                 }
-                self.sides[c].inst.set_real_input_derivatives(
+                let side = &mut self.sides[c];
+                let (vrs, orders, now) = (
                     &self.deriv_vrs[c],
                     &self.deriv_orders[c],
                     &self.deriv_now[c],
-                )?;
+                );
+                timed(self.time_exchange, &mut self.exchange_s[c], || {
+                    side.inst.set_real_input_derivatives(vrs, orders, now)
+                })?;
             }
             if self.order.reread[c] {
-                self.sides[c].read_outputs()?;
+                let side = &mut self.sides[c];
+                timed(self.time_exchange, &mut self.exchange_s[c], || {
+                    if full {
+                        side.read_outputs()
+                    } else {
+                        side.read_linked()
+                    }
+                })?;
             }
         }
         Ok(())
@@ -500,109 +556,39 @@ impl System {
     /// an FMU fails.
     pub fn step(&mut self) -> Result<()> {
         let t = self.time();
-        for k in 0..self.order.step.len() {
+        // One clock reading between two doSteps ends the first's interval and starts the
+        // second's (what lies between is a few instructions): N + 1 readings for N FMUs.
+        // The bookkeeping waits until every doStep is done, so that none of it is timed.
+        let count = self.order.step.len();
+        self.stamps[0] = Instant::now();
+        for k in 0..count {
+            self.sides[self.order.step[k]].inst.do_step(t, self.h)?;
+            self.stamps[k + 1] = Instant::now();
+        }
+        for k in 0..count {
             let c = self.order.step[k];
-            let t0 = Instant::now();
-            self.sides[c].inst.do_step(t, self.h)?;
-            let dt = t0.elapsed().as_secs_f64();
+            let dt = self.stamps[k + 1]
+                .duration_since(self.stamps[k])
+                .as_secs_f64();
             self.do_step_s[c] += dt;
             self.do_step_times[c].add(dt);
         }
         self.k += 1;
+        let full = self.recorded_point();
         for k in 0..self.order.step.len() {
             let c = self.order.step[k];
             if self.order.early[c] {
-                self.sides[c].read_outputs()?;
+                let side = &mut self.sides[c];
+                timed(self.time_exchange, &mut self.exchange_s[c], || {
+                    if full {
+                        side.read_outputs()
+                    } else {
+                        side.read_linked()
+                    }
+                })?;
             }
         }
         self.evaluate_sources();
         self.settle()
-    }
-
-    pub fn time(&self) -> f64 {
-        self.k as f64 * self.h
-    }
-
-    pub fn steps_done(&self) -> usize {
-        self.k
-    }
-
-    pub fn steps(&self) -> usize {
-        self.n
-    }
-
-    pub fn step_size(&self) -> f64 {
-        self.h
-    }
-
-    /// The components' indices in the order they are stepped.
-    pub fn order(&self) -> &[usize] {
-        &self.order.step
-    }
-
-    /// The components' names, in the order they were listed.
-    pub fn component_names(&self) -> Vec<&str> {
-        self.sides.iter().map(|s| s.label.as_str()).collect()
-    }
-
-    pub fn signal(&self, j: usize) -> f64 {
-        self.signal_now[j]
-    }
-
-    pub fn element_outputs(&self) -> &[f64] {
-        &self.port_now
-    }
-
-    /// Component `c`'s Real outputs at the current point, and their names.
-    pub fn outputs(&self, c: usize) -> &[f64] {
-        &self.sides[c].real_out
-    }
-
-    pub fn output_names(&self, c: usize) -> &[String] {
-        &self.sides[c].real_out_names
-    }
-
-    pub fn output_index(&self, c: usize, name: &str) -> Option<usize> {
-        self.sides[c].output_index(name)
-    }
-
-    /// The recorded variables, with no data: signals, elements' outputs, then each component
-    /// in the listed order (Real outputs, Integer outputs, extras).
-    pub fn channels(&self) -> Vec<Channel> {
-        self.signal_channels
-            .iter()
-            .chain(&self.port_channels)
-            .map(|(name, unit)| Channel {
-                name: name.clone(),
-                unit: unit.clone(),
-                data: Vec::new(),
-            })
-            .chain(self.sides.iter().flat_map(|s| s.channels()))
-            .collect()
-    }
-
-    /// Every recorded variable's value at the current point, in the order of `channels`.
-    #[inline]
-    pub fn values(&self) -> impl Iterator<Item = f64> + '_ {
-        self.signal_now
-            .iter()
-            .chain(&self.port_now)
-            .copied()
-            .chain(self.sides.iter().flat_map(|s| s.values()))
-    }
-
-    /// Wall time inside each component's fmi2DoStep so far (listed order), s.
-    pub fn do_step_seconds(&self) -> &[f64] {
-        &self.do_step_s
-    }
-
-    /// The distribution of fmi2DoStep's wall time so far, per component (listed order).
-    pub fn do_step_times(&self) -> &[Histogram] {
-        &self.do_step_times
-    }
-
-    /// What every component logged since the last call, in the listed order.
-    pub fn take_log(&self) -> Vec<String> {
-        self.sides.iter().flat_map(|s| s.inst.take_log()).collect()
     }
 }
