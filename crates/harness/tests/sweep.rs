@@ -236,3 +236,111 @@ fn runs_resume_record_failures_and_shards_merge_to_the_same_table() {
     );
     assert!(merged.join("saving-map-hand.mass-disp.png").exists());
 }
+
+/// Boolean and Enumeration parameters: true/false and integers, fixed or as axes, checked
+/// against the model descriptions; a value of the wrong kind is refused by file and field.
+#[test]
+fn booleans_and_integers_are_set_by_kind_and_checked_against_the_model() {
+    let f = fmus();
+    let good = r#"
+name = "typed"
+base = "sine-1-vpvc"
+record = ["controller.load_estimate.payload_mass"]
+[controller]
+"load_estimate.payload_as_mass" = false
+[plant]
+"solver.method" = 1
+[[axis]]
+name = "estimate"
+controller = "load_estimate.enabled"
+values = [false, true]
+baseline = false
+"#;
+    let s = parse(good).unwrap();
+    s.check(&f).unwrap();
+    let runs = sweep::plan(&s, &f).unwrap();
+    let on: Vec<f64> = runs
+        .iter()
+        .filter(|r| r.role == Role::Run)
+        .map(|r| r.scenario.controller["load_estimate.enabled"])
+        .collect();
+    assert_eq!(on, [0.0, 1.0]);
+    assert!(runs.iter().all(
+        |r| r.scenario.controller["load_estimate.payload_as_mass"] == 0.0
+            && r.scenario.plant["solver.method"] == 1.0
+    ));
+    let cols = sweep::table::columns(&s);
+    assert!(cols.contains(&"mean:controller.load_estimate.payload_mass".to_string()));
+
+    let bad = [
+        // a number for a Boolean, fixed and on an axis
+        (
+            good.replace("payload_as_mass\" = false", "payload_as_mass\" = 0.0"),
+            "controller.load_estimate.payload_as_mass",
+            "Boolean",
+        ),
+        (
+            good.replace("[false, true]", "[0.0, 1.0]"),
+            "axis[0].controller",
+            "Boolean",
+        ),
+        // true/false for a Real, a fraction for an Enumeration
+        (
+            good.replace("\"load_estimate.enabled\"", "\"model.hand.mass\""),
+            "axis[0].controller",
+            "not a Boolean",
+        ),
+        (
+            good.replace("\"solver.method\" = 1", "\"solver.method\" = 1.5"),
+            "plant.solver.method",
+            "Integer",
+        ),
+        // mixed, and scaled, true/false
+        (
+            good.replace("[false, true]", "[false, 1]"),
+            "axis[0].values",
+            "mixes",
+        ),
+        (
+            good.replace("values = [false", "scale = true\nvalues = [false"),
+            "axis[0].scale",
+            "factors",
+        ),
+        (
+            good.replace(
+                "controller.load_estimate.payload_mass",
+                "controller.no_such",
+            ),
+            "record",
+            "no_such",
+        ),
+    ];
+    for (text, field, why) in bad {
+        let e = error_of(&text);
+        assert!(
+            e.contains("bad.toml") && e.contains(field) && e.contains(why),
+            "{field}: {e}"
+        );
+    }
+}
+
+/// Zip sampling pairs the axes' levels; unequal lengths are refused.
+#[test]
+fn zip_pairs_the_levels() {
+    let text = r#"
+name = "zip"
+base = "sine-1-vpvc"
+sampling = "zip"
+[[axis]]
+plant = "pump.displacement"
+scale = true
+values = [0.5, 2.0]
+[[axis]]
+controller = "fpvc.motor_speed"
+values = [314.0, 78.5]
+"#;
+    let p = sweep::points(&parse(text).unwrap());
+    assert_eq!(p, vec![vec![0.5, 314.0], vec![2.0, 78.5]]);
+    let e = error_of(&text.replace("[314.0, 78.5]", "[314.0]"));
+    assert!(e.contains("axis[1].values") && e.contains("zip"), "{e}");
+}

@@ -9,15 +9,17 @@
 //! #                                 # "none": no baseline
 //! duration = 6.0                    # optional: override the base's (and baseline's) duration,
 //! startup = 1.0                     # start-up,
-//! [controller]                      # and parameters, fixed for the whole sweep
-//! [plant]
-//! sampling = "grid"                 # grid (default) | lhs | random, these with samples = N, seed = S
+//! [controller]                      # and parameters, fixed for the whole sweep (a number
+//! [plant]                           # for a Real, an integer, true/false for a Boolean)
+//! # [loads."hand.force_y"], loads_to_controller, record = [..]: loads, a force sensor,
+//! # variables summarised in the table (docs/sweeps.md)
+//! sampling = "grid"                 # grid (default) | zip | lhs | random, these with samples = N, seed = S
 //!
 //! [[axis]]
 //! name = "displacement"             # the column (default: the first parameter's name)
 //! plant = "pump.displacement"       # plant parameter(s) set to the axis's value
 //! controller = "model.pump_displacement"   # controller parameter(s) set to the same value
-//! values = [2e-6, 3e-6]             # a list, or range = [lo, hi] (+ steps = n on a grid, log = true)
+//! values = [2e-6, 3e-6]             # a list ([false, true] for a Boolean), or range = [lo, hi] (+ steps = n on a grid, log = true)
 //!
 //! [[axis]]                          # a mismatch: the plant's payload moves, the controller's
 //! plant = "hand.mass"               # model of it stays at the base value

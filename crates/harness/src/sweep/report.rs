@@ -81,6 +81,7 @@ pub fn write(
                 sweep.samples, sweep.seed
             ),
             Sampling::Random => format!("random, {} samples, seed {}", sweep.samples, sweep.seed),
+            Sampling::Zip => "zip (the axes' levels paired)".to_string(),
         }
     );
     let _ = writeln!(

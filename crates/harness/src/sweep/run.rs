@@ -5,10 +5,9 @@
 
 use super::plan::{plan, PlannedRun, Selection};
 use super::spec::Sweep;
-use super::table::{self, Row};
+use super::table::{self, Outcome, Row};
 use crate::cosim::{run_scenario_with, Fmus, RunOptions};
 use crate::error::{Error, Result};
-use crate::metrics::RunMetrics;
 use rayon::prelude::*;
 use std::collections::{HashMap, HashSet};
 use std::path::Path;
@@ -56,13 +55,16 @@ pub struct SweepOutcome {
     pub jobs: usize,
 }
 
-/// One run: its metrics, or why it failed.
-fn run_one(r: &PlannedRun, fmus: &Fmus) -> std::result::Result<RunMetrics, String> {
+/// One run: its metrics and the summaries of the sweep's recorded variables, or why it failed.
+fn run_one(sweep: &Sweep, r: &PlannedRun, fmus: &Fmus) -> std::result::Result<Outcome, String> {
     let opts = RunOptions::default();
     match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         run_scenario_with(&r.scenario, fmus, &opts)
     })) {
-        Ok(Ok(res)) => Ok(res.metrics),
+        Ok(Ok(res)) => Ok(Outcome {
+            recorded: table::recorded(sweep, &res),
+            metrics: res.metrics,
+        }),
         Ok(Err(e)) => Err(e.to_string()),
         Err(p) => Err(format!(
             "the master panicked: {}",
@@ -153,7 +155,7 @@ pub fn run(sweep: &Sweep, fmus: &Fmus, out: &Path, opts: &SweepOptions) -> Resul
         todo.par_iter()
             .map(|r| {
                 let t0 = Instant::now();
-                let outcome = run_one(r, fmus);
+                let outcome = run_one(sweep, r, fmus);
                 let row = table::row(sweep, r, &outcome, t0.elapsed().as_secs_f64());
                 writer
                     .lock()

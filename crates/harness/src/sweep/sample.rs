@@ -69,6 +69,12 @@ pub fn points(s: &Sweep) -> Vec<Vec<f64>> {
             }
             out
         }
+        Sampling::Zip => {
+            let lv: Vec<Vec<f64>> = s.axes.iter().map(levels).collect();
+            (0..lv.first().map_or(0, Vec::len))
+                .map(|k| lv.iter().map(|l| l[k]).collect())
+                .collect()
+        }
         Sampling::Random => (0..s.samples)
             .map(|_| {
                 s.axes

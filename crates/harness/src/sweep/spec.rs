@@ -6,7 +6,7 @@ use crate::cli::resolve;
 use crate::cosim::Fmus;
 use crate::error::{Error, Result};
 use crate::fmu::description::{Causality, ModelDescription, VarType};
-use crate::scenario::{Mode, Scenario};
+use crate::scenario::{Load, Mode, Scenario};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -23,9 +23,17 @@ struct SpecFile {
     duration: Option<f64>,
     startup: Option<f64>,
     #[serde(default)]
-    controller: BTreeMap<String, f64>,
+    controller: BTreeMap<String, Value>,
     #[serde(default)]
-    plant: BTreeMap<String, f64>,
+    plant: BTreeMap<String, Value>,
+    /// External loads on the plant, as a scenario's `loads` (for the base and its baseline).
+    #[serde(default)]
+    loads: BTreeMap<String, Load>,
+    /// The scenario's `loads_to_controller` (a force sensor), for the base only.
+    loads_to_controller: Option<bool>,
+    /// Variables recorded in every run, each summarised in the table (`mean:<v>`, `range:<v>`).
+    #[serde(default)]
+    record: Vec<String>,
     #[serde(default)]
     sampling: Sampling,
     samples: Option<usize>,
@@ -62,12 +70,83 @@ struct AxisFile {
     mismatch: Option<Names>,
     #[serde(default)]
     scale: bool,
-    values: Option<Vec<f64>>,
+    values: Option<Vec<Value>>,
     range: Option<[f64; 2]>,
     steps: Option<usize>,
     #[serde(default)]
     log: bool,
     baseline: Option<bool>,
+}
+
+/// A parameter value as the file gives it: `true`/`false` for a Boolean parameter, an
+/// integer for an Integer or Enumeration one, any number for a Real one.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(untagged)]
+enum Value {
+    Bool(bool),
+    Int(i64),
+    Float(f64),
+}
+
+impl Value {
+    /// As the scenario holds it (a Boolean 0 or 1).
+    fn number(self) -> f64 {
+        match self {
+            Value::Bool(b) => f64::from(u8::from(b)),
+            Value::Int(i) => i as f64,
+            Value::Float(x) => x,
+        }
+    }
+    fn kind(self) -> Kind {
+        match self {
+            Value::Bool(_) => Kind::Boolean,
+            Value::Int(_) => Kind::Integer,
+            Value::Float(_) => Kind::Real,
+        }
+    }
+}
+
+/// What kind of value a sweep file gives a parameter, checked against its declared type by
+/// [`Sweep::check`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    /// `true` / `false`: a Boolean parameter only.
+    Boolean,
+    /// Integers: an Integer, Enumeration or Real parameter.
+    Integer,
+    /// Numbers with a fraction or exponent (or a range): a Real parameter only.
+    Real,
+}
+
+impl Kind {
+    fn of(values: &[Value]) -> std::result::Result<Kind, String> {
+        let bools = values
+            .iter()
+            .filter(|v| matches!(v, Value::Bool(_)))
+            .count();
+        if bools > 0 && bools < values.len() {
+            return Err("mixes true/false with numbers".into());
+        }
+        Ok(if values.iter().any(|v| v.kind() == Kind::Real) {
+            Kind::Real
+        } else {
+            values.first().map_or(Kind::Real, |v| v.kind())
+        })
+    }
+
+    /// Why a value of this kind cannot set a parameter of type `t`, if it cannot.
+    fn refuses(self, t: VarType) -> Option<&'static str> {
+        match (self, t) {
+            (Kind::Boolean, VarType::Boolean) => None,
+            (_, VarType::Boolean) => Some("is a Boolean parameter: give true or false"),
+            (Kind::Boolean, _) => Some("is not a Boolean parameter: give a number"),
+            (Kind::Real, VarType::Integer | VarType::Enumeration) => {
+                Some("is an Integer/Enumeration parameter: give integers (no range)")
+            }
+            (_, VarType::String) => Some("is a String parameter, which sweeps do not set"),
+            _ => None,
+        }
+    }
 }
 
 /// How the points are drawn from the axes.
@@ -82,6 +161,8 @@ pub enum Sampling {
     Lhs,
     /// `samples` independent uniform points.
     Random,
+    /// The axes move together: point k takes level k of every axis (all as many levels).
+    Zip,
 }
 
 /// One FMU parameter an axis sets: `controller.<name>` or `plant.<name>`.
@@ -125,6 +206,8 @@ pub struct Axis {
     /// The value is a factor on each target's base value.
     pub scale: bool,
     pub levels: Levels,
+    /// What kind of values it gives (`true`/`false` are 1/0 in its levels and its column).
+    pub kind: Kind,
     /// Applies to the FPVC baseline too (default: yes, unless it sets only the relief, which
     /// FPVC's pairing fixes, and `vpvc.*` controller parameters, which FPVC does not read).
     pub baseline: bool,
@@ -146,6 +229,11 @@ pub struct Sweep {
     pub axes: Vec<Axis>,
     /// Metric columns to plot against the axes.
     pub plots: Vec<String>,
+    /// The kinds of the fixed `[controller]` / `[plant]` values the file gives.
+    pub fixed: BTreeMap<Target, Kind>,
+    /// Variables recorded in every run and summarised in the table (`controller.<name>` or
+    /// `plant.<name>`).
+    pub record: Vec<String>,
 }
 
 /// Metric columns plotted when the file names none.
@@ -224,9 +312,36 @@ impl Sweep {
                 s.startup = f.startup;
             }
             s.controller
-                .extend(f.controller.iter().map(|(k, v)| (k.clone(), *v)));
-            s.plant.extend(f.plant.iter().map(|(k, v)| (k.clone(), *v)));
+                .extend(f.controller.iter().map(|(k, v)| (k.clone(), v.number())));
+            s.plant
+                .extend(f.plant.iter().map(|(k, v)| (k.clone(), v.number())));
+            s.loads
+                .extend(f.loads.iter().map(|(k, v)| (k.clone(), v.clone())));
+            for r in &f.record {
+                if !s.record.contains(r) {
+                    s.record.push(r.clone());
+                }
+            }
             s.validate().map_err(|e| err(origin, "base", e))?;
+        }
+        if let Some(k) = f.loads_to_controller {
+            base.loads_to_controller = k;
+        }
+        for r in &f.record {
+            if !(r.starts_with("controller.") || r.starts_with("plant.")) || r.contains(',') {
+                return Err(err(
+                    origin,
+                    "record",
+                    format!("{r:?}: give controller.<name> or plant.<name>"),
+                ));
+            }
+        }
+        let mut fixed = BTreeMap::new();
+        for (k, v) in &f.controller {
+            fixed.insert(Target::Controller(k.clone()), v.kind());
+        }
+        for (k, v) in &f.plant {
+            fixed.insert(Target::Plant(k.clone()), v.kind());
         }
         let samples = match (f.sampling, f.samples) {
             (Sampling::Grid, Some(_)) => {
@@ -236,7 +351,14 @@ impl Sweep {
                     "is for sampling = \"lhs\" or \"random\"",
                 ))
             }
-            (Sampling::Grid, None) => 0,
+            (Sampling::Grid | Sampling::Zip, None) => 0,
+            (Sampling::Zip, Some(_)) => {
+                return Err(err(
+                    origin,
+                    "samples",
+                    "is for sampling = \"lhs\" or \"random\"",
+                ))
+            }
             (_, Some(n)) if n > 0 => n,
             _ => {
                 return Err(err(
@@ -254,6 +376,15 @@ impl Sweep {
             axes.push(axis(a, f.sampling, origin, &format!("axis[{i}]"))?);
         }
         for (i, a) in axes.iter().enumerate() {
+            if f.sampling == Sampling::Zip
+                && super::sample::levels(a).len() != super::sample::levels(&axes[0]).len()
+            {
+                return Err(err(
+                    origin,
+                    format!("axis[{i}].values"),
+                    "zip sampling needs every axis to give as many levels",
+                ));
+            }
             if axes[..i].iter().any(|b| b.name == a.name) {
                 return Err(err(
                     origin,
@@ -295,21 +426,31 @@ impl Sweep {
             seed: f.seed,
             axes,
             plots,
+            fixed,
+            record: f.record,
         })
     }
 
-    /// Every parameter the sweep sets or holds exists, as a Real parameter, in the model
-    /// description of its FMU.
+    /// Every parameter the sweep sets or holds exists, as a parameter, in the model
+    /// description of its FMU, and takes the kind of value the file gives it: true/false a
+    /// Boolean, integers an Integer or Enumeration (or a Real), other numbers a Real.
     pub fn check(&self, fmus: &Fmus) -> Result<()> {
-        let check = |field: String, md: &ModelDescription, name: &str| -> Result<()> {
+        let check = |field: String, md: &ModelDescription, name: &str, kind: Kind| -> Result<()> {
             let v = md
                 .variable(name)
                 .map_err(|e| err(&self.origin, &field, e.to_string()))?;
-            if v.causality != Causality::Parameter || v.var_type != VarType::Real {
+            if v.causality != Causality::Parameter {
                 return Err(err(
                     &self.origin,
                     field,
-                    format!("{} `{name}` is not a Real parameter", md.model_identifier),
+                    format!("{} `{name}` is not a parameter", md.model_identifier),
+                ));
+            }
+            if let Some(why) = kind.refuses(v.var_type) {
+                return Err(err(
+                    &self.origin,
+                    field,
+                    format!("{} `{name}` {why}", md.model_identifier),
                 ));
             }
             Ok(())
@@ -318,21 +459,44 @@ impl Sweep {
         for (i, a) in self.axes.iter().enumerate() {
             for t in &a.targets {
                 match t {
-                    Target::Controller(n) => check(format!("axis[{i}].controller"), c, n)?,
-                    Target::Plant(n) => check(format!("axis[{i}].plant"), p, n)?,
+                    Target::Controller(n) => check(format!("axis[{i}].controller"), c, n, a.kind)?,
+                    Target::Plant(n) => check(format!("axis[{i}].plant"), p, n, a.kind)?,
                 }
             }
             for n in &a.held {
-                check(format!("axis[{i}].mismatch"), c, n)?;
+                check(format!("axis[{i}].mismatch"), c, n, Kind::Integer)?;
             }
         }
         for s in std::iter::once(&self.base).chain(self.baseline.as_ref()) {
-            for k in s.controller.keys() {
-                check(format!("controller.{k} (of the base {})", s.name), c, k)?;
+            // A value from the file has its kind; one from a scenario is a number, which
+            // suits a Boolean as 0 or 1 and an Integer when whole.
+            let kind = |t: Target, md: &ModelDescription, n: &str, x: f64| {
+                self.fixed
+                    .get(&t)
+                    .copied()
+                    .unwrap_or_else(|| match md.get(n).map(|v| v.var_type) {
+                        Some(VarType::Boolean) if x == 0.0 || x == 1.0 => Kind::Boolean,
+                        _ if x.fract() == 0.0 => Kind::Integer,
+                        _ => Kind::Real,
+                    })
+            };
+            for (k, x) in &s.controller {
+                let kd = kind(Target::Controller(k.clone()), c, k, *x);
+                check(format!("controller.{k} (of the base {})", s.name), c, k, kd)?;
             }
-            for k in s.plant.keys() {
-                check(format!("plant.{k} (of the base {})", s.name), p, k)?;
+            for (k, x) in &s.plant {
+                let kd = kind(Target::Plant(k.clone()), p, k, *x);
+                check(format!("plant.{k} (of the base {})", s.name), p, k, kd)?;
             }
+        }
+        for r in &self.record {
+            let (md, n) = match r.split_once('.') {
+                Some(("controller", n)) => (c, n),
+                Some((_, n)) => (p, n),
+                None => (p, r.as_str()),
+            };
+            md.variable(n)
+                .map_err(|e| err(&self.origin, "record", e.to_string()))?;
         }
         Ok(())
     }
@@ -380,24 +544,29 @@ fn axis(a: AxisFile, sampling: Sampling, origin: &str, at: &str) -> Result<Axis>
             format!("{n} is both set (`controller`) and held"),
         ));
     }
-    let levels = match (a.values, a.range, a.steps) {
+    let (levels, kind) = match (a.values, a.range, a.steps) {
         (Some(_), Some(_), _) => {
             return Err(e("values", "give `values` or `range`, not both".into()))
         }
         (Some(v), None, None) => {
+            let kind = Kind::of(&v).map_err(|r| e("values", r))?;
+            let v: Vec<f64> = v.into_iter().map(Value::number).collect();
             if v.is_empty() || v.iter().any(|x| !x.is_finite()) {
                 return Err(e(
                     "values",
-                    "must be a non-empty list of finite numbers".into(),
+                    "must be a non-empty list of finite numbers (or of true/false)".into(),
                 ));
             }
-            if sampling != Sampling::Grid {
+            if !matches!(sampling, Sampling::Grid | Sampling::Zip) {
                 return Err(e(
                     "values",
                     "lhs and random sampling draw from a `range`".into(),
                 ));
             }
-            Levels::Values(v)
+            if kind == Kind::Boolean && a.scale {
+                return Err(e("scale", "true/false values are not factors".into()));
+            }
+            (Levels::Values(v), kind)
         }
         (Some(_), None, Some(_)) => return Err(e("steps", "goes with `range`".into())),
         (None, Some([lo, hi]), steps) => {
@@ -411,11 +580,13 @@ fn axis(a: AxisFile, sampling: Sampling, origin: &str, at: &str) -> Result<Axis>
                 return Err(e("range", "a log range must be > 0".into()));
             }
             match (sampling, steps) {
-                (Sampling::Grid, None) => {
+                (Sampling::Grid | Sampling::Zip, None) => {
                     return Err(e("steps", "a grid range needs `steps`".into()))
                 }
-                (Sampling::Grid, Some(0)) => return Err(e("steps", "must be >= 1".into())),
-                (Sampling::Grid, Some(n)) if n > 1 && lo == hi => {
+                (Sampling::Grid | Sampling::Zip, Some(0)) => {
+                    return Err(e("steps", "must be >= 1".into()))
+                }
+                (Sampling::Grid | Sampling::Zip, Some(n)) if n > 1 && lo == hi => {
                     return Err(e("range", "lo == hi gives one level: steps = 1".into()))
                 }
                 (Sampling::Lhs | Sampling::Random, Some(_)) => {
@@ -426,12 +597,15 @@ fn axis(a: AxisFile, sampling: Sampling, origin: &str, at: &str) -> Result<Axis>
                 }
                 _ => {}
             }
-            Levels::Range {
-                lo,
-                hi,
-                steps,
-                log: a.log,
-            }
+            (
+                Levels::Range {
+                    lo,
+                    hi,
+                    steps,
+                    log: a.log,
+                },
+                Kind::Real,
+            )
         }
         (None, None, _) => return Err(e("values", "give `values` or `range`".into())),
     };
@@ -458,6 +632,7 @@ fn axis(a: AxisFile, sampling: Sampling, origin: &str, at: &str) -> Result<Axis>
         held,
         scale: a.scale,
         levels,
+        kind,
         baseline: a.baseline.unwrap_or(!fpvc_ignores),
     })
 }

@@ -8,7 +8,7 @@
 use super::plan::PlannedRun;
 use super::spec::Sweep;
 use crate::error::{Error, Result};
-use crate::metrics::{saving, Joints, RunMetrics, SquareMetrics};
+use crate::metrics::{saving, time_mean, Joints, RunMetrics, SquareMetrics};
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -18,6 +18,41 @@ pub const FIXED: [&str; 5] = ["index", "id", "role", "mode", "point"];
 pub const STATUS: [&str; 3] = ["baseline", "error", "wall_time_s"];
 /// The savings, last.
 pub const SAVINGS: [&str; 2] = ["saving", "saving_electrical"];
+
+/// What a successful run gives the table.
+#[derive(Debug, Clone)]
+pub struct Outcome {
+    pub metrics: RunMetrics,
+    /// (column, value) of the sweep's recorded variables' summaries.
+    pub recorded: Vec<(String, f64)>,
+}
+
+/// The summaries of a recorded variable `v`: its time mean over the metrics window, and its
+/// range (max - min) there.
+pub fn record_columns(v: &str) -> [String; 2] {
+    [format!("mean:{v}"), format!("range:{v}")]
+}
+
+/// The summaries of `sweep.record` in a run (NaN, an empty cell, for one not recorded).
+pub fn recorded(sweep: &Sweep, res: &crate::cosim::RunResult) -> Vec<(String, f64)> {
+    let rec = &res.recording;
+    let t = &rec.time;
+    let t0 = res.metrics.window_s[0];
+    let i = t.partition_point(|&s| s < t0);
+    let mut out = Vec::new();
+    for v in &sweep.record {
+        let [m, r] = record_columns(v);
+        let (mean, range) = rec.get(v).map_or((f64::NAN, f64::NAN), |x| {
+            let tail = &x[i.min(x.len())..];
+            let lo = tail.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = tail.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            (time_mean(t, x, t0), hi - lo)
+        });
+        out.push((m, mean));
+        out.push((r, range));
+    }
+    out
+}
 
 /// One row: column name -> text as in the file ("" for none).
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -125,6 +160,7 @@ pub fn columns(sweep: &Sweep) -> Vec<String> {
     c.extend(sweep.axes.iter().map(|a| a.name.clone()));
     c.extend(STATUS.iter().map(|s| s.to_string()));
     c.extend(metric_columns());
+    c.extend(sweep.record.iter().flat_map(|v| record_columns(v)));
     c
 }
 
@@ -132,7 +168,7 @@ pub fn columns(sweep: &Sweep) -> Vec<String> {
 pub fn row(
     sweep: &Sweep,
     r: &PlannedRun,
-    outcome: &std::result::Result<RunMetrics, String>,
+    outcome: &std::result::Result<Outcome, String>,
     wall_s: f64,
 ) -> Row {
     // Every column, empty unless set: the row as the file will give it back.
@@ -150,11 +186,14 @@ pub fn row(
     row.set("wall_time_s", num(wall_s));
     match outcome {
         // A metric that is None as a whole (`square_wave` of a sine) leaves its columns empty.
-        Ok(m) => {
-            for (k, v) in metric_cells(m) {
+        Ok(o) => {
+            for (k, v) in metric_cells(&o.metrics) {
                 if let Some(cell) = row.0.get_mut(&k) {
                     *cell = v;
                 }
+            }
+            for (k, v) in &o.recorded {
+                row.set(k, num(*v));
             }
         }
         // One line, so a table viewer shows it whole.
