@@ -94,8 +94,7 @@ def test_5_ms_held_within_twice_1_ms_and_warns_once(controller_fmu, plant_fmu, a
 
 def test_plant_outputs_that_follow_an_input_without_a_step_declare_it(plant):
     """fmi2SetReal(motor.speed_command) changes the motor's torque, current and electrical power
-    and the drive's current-dependent losses (here with the drive-loss parameters set, 0 by
-    default) at once: the model structure must list motor.speed_command for exactly those."""
+    and the drive's current-dependent losses (on by default, BSM63N class; set here anyway) at once: the model structure must list motor.speed_command for exactly those."""
     s = plant.slave("deps")
     losses = {"drive.switch_threshold": 0.9, "drive.switch_resistance": 0.06,
               "drive.switching_energy": 0.49e-3, "motor.friction_torque": 0.005}

@@ -19,7 +19,8 @@
 //!   `P_sw = 2 f_sw Ets (|i| / I_ref) (V_bus / V_ref)`.
 //!
 //! The inverter's losses come from the bus on top of the motor's terminal power; they do not
-//! load the shaft. Every coefficient at 0 (the plant's default) gives the DC-equivalent model
+//! load the shaft. The plant's default is [`DriveLosses::BSM63N_CLASS`]; every coefficient at 0
+//! ([`DriveLosses::NONE`]) gives the DC-equivalent model
 //! exactly: no drag, no inverter loss (`tests` below).
 //!
 //! Data ([`DriveLosses::BSM63N_CLASS`]): the motor's Kt = 0.82 N m/A and R = 5.92 ohm are the
@@ -110,6 +111,17 @@ impl DriveLosses {
     pub fn drag_torque(&self, w: f64) -> f64 {
         let fade = (w / DRAG_FADE_SPEED).clamp(-1.0, 1.0);
         (self.friction_torque + self.iron_hysteresis) * fade + self.iron_eddy * w
+    }
+
+    /// `d drag_torque / dw` at `w` (the stiff solver's Jacobian), N m s/rad.
+    #[inline]
+    pub fn drag_slope(&self, w: f64) -> f64 {
+        let fading = if w.abs() < DRAG_FADE_SPEED {
+            (self.friction_torque + self.iron_hysteresis) / DRAG_FADE_SPEED
+        } else {
+            0.0
+        };
+        fading + self.iron_eddy
     }
 
     /// The loss terms at speed `w`, current `i`, winding resistance `r`, bus voltage `v_bus`.

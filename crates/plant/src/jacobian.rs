@@ -241,8 +241,9 @@ pub fn stiff_block(p: &Params, arm: &Arm, u: &Inputs, y: &[f64; N], j: &mut SMat
     } else {
         s.displacement * m.eta_hm
     };
-    let dload_dw = if w > 0.0 { m.pump_viscous } else { 0.0 };
-    let load = m.pump_torque(s.displacement, ps, w.max(0.0));
+    // the pump's viscous drag and the motor's own (friction and iron loss, drive_losses.rs)
+    let dload_dw = if w > 0.0 { m.pump_viscous } else { 0.0 } + m.losses.drag_slope(w);
+    let load = m.pump_torque(s.displacement, ps, w.max(0.0)) + m.losses.drag_torque(w);
     let torque = t_unsat.clamp(-t_lim, t_lim);
     let dw = (torque - load) / m.inertia;
     if !((w <= 0.0 && dw < 0.0) || (w >= m.speed_max && dw > 0.0)) {

@@ -168,7 +168,10 @@ mod tests {
         // steady electrical power = mechanical + copper loss, > pump hydraulic power
         let s = m.evaluate(200.0, w, i, m.pump_torque(dp, 38e5, w));
         assert!(s.electrical_power > dp * 38e5 * w);
-        assert!((s.torque - m.pump_torque(dp, 38e5, w)).abs() < 1e-3);
+        // the motor supplies the pump and its own drag (friction, iron loss)
+        let drag = m.losses.drag_torque(w);
+        assert!(drag > 0.01, "{drag}");
+        assert!((s.torque - m.pump_torque(dp, 38e5, w) - drag).abs() < 1e-3);
     }
 
     #[test]
@@ -183,8 +186,10 @@ mod tests {
 
     #[test]
     fn without_losses_the_dc_equivalent_model_exactly() {
-        let m = baldor();
-        assert_eq!(m.losses, DriveLosses::NONE);
+        let m = MotorParams {
+            losses: DriveLosses::NONE,
+            ..baldor()
+        };
         let dp = 3.14e-6 / (2.0 * PI);
         for &w in &[0.0, 0.4, 37.0, 120.0, 314.0] {
             for &(cmd, integ) in &[(0.0, 0.0), (150.0, 1.2), (300.0, -0.5), (20.0, 9.0)] {
@@ -207,10 +212,13 @@ mod tests {
 
     #[test]
     fn with_losses_the_bus_pays_every_loss_in_steady_state() {
-        let mut m = baldor();
-        m.losses = DriveLosses::BSM63N_CLASS;
+        let m = baldor();
+        assert_eq!(m.losses, DriveLosses::BSM63N_CLASS, "the default");
         let dp = 3.14e-6 / (2.0 * PI);
-        let ideal = baldor();
+        let ideal = MotorParams {
+            losses: DriveLosses::NONE,
+            ..baldor()
+        };
         for &(w, ps) in &[(100.0, 20e5), (200.0, 38e5), (300.0, 60e5)] {
             let load = m.pump_torque(dp, ps, w);
             let integ = m.steady_integrator(w, load);

@@ -94,9 +94,9 @@ impl Params {
             ki: 0.965,
             pump_viscous: 0.0002,
             eta_hm: 0.9,
-            // the DC-equivalent drive: the paper campaign's model (set
-            // DriveLosses::BSM63N_CLASS's values for the drive's losses)
-            losses: DriveLosses::NONE,
+            // the drive's losses of a BSM63N-class motor on a 10 kHz IGBT inverter (issue 14);
+            // DriveLosses::NONE's values (the coefficients 0) give the DC-equivalent drive
+            losses: DriveLosses::BSM63N_CLASS,
         },
         bulk_modulus: rig::BULK_MODULUS,
         return_pressure: rig::RETURN_PRESSURE,

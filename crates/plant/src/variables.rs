@@ -247,7 +247,7 @@ fn declare() -> Vec<V> {
             .unit("N.m.s/rad", None).min(0.0).max(10.0).access(field!(m.params.motor.kp)),
         param("motor.speed_ki", "Speed loop integral gain")
             .unit("N.m/rad", None).min(0.0).max(1000.0).access(field!(m.params.motor.ki)),
-        // ---- drive losses (crates/plant/src/drive_losses.rs; 0: the DC-equivalent drive) ---------
+        // ---- drive losses (crates/plant/src/drive_losses.rs; BSM63N class by default, 0: the DC-equivalent drive)
         param("motor.friction_torque", "Motor Coulomb friction torque (bearings, seal); a BSM63N-class motor: about 0.005 N.m (assumed); 0: none")
             .unit("N.m", None).min(0.0).max(1.0).access(field!(m.params.motor.losses.friction_torque)),
         param("motor.iron_hysteresis", "Motor iron loss, hysteresis part kh (P = kh |w|); BSM63N class: about 0.01 W/(rad/s), a drag torque (assumed); 0: none")

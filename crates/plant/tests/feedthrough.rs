@@ -5,7 +5,7 @@ use plant::Plant;
 
 /// States at communication points: at rest after initialisation, moving with the pump
 /// running below its speed limit (the torque limit would hide the speed loop), and moving
-/// under external loads, and moving with the drive's losses.
+/// under external loads, and moving with the DC-equivalent drive (the losses 0).
 fn states() -> Vec<(Plant, f64)> {
     let mut rest = Plant::new();
     rest.exit_initialization(0.0).unwrap();
@@ -26,9 +26,10 @@ fn states() -> Vec<(Plant, f64)> {
         loaded.do_step(tl, 1e-3).unwrap();
         tl += 1e-3;
     }
-    // With the drive's losses (0 by default), whose inverter terms follow the current.
+    // The DC-equivalent drive (the losses 0; by default they are on, and their inverter
+    // terms follow the current).
     let mut lossy = moving.clone();
-    lossy.params.motor.losses = plant::drive_losses::DriveLosses::BSM63N_CLASS;
+    lossy.params.motor.losses = plant::drive_losses::DriveLosses::NONE;
     let mut tq = t;
     for _ in 0..50 {
         lossy.do_step(tq, 1e-3).unwrap();
@@ -44,17 +45,24 @@ fn declared_dependencies_are_the_computed_ones() {
 
 #[test]
 fn the_motor_torque_follows_the_speed_command_without_a_step() {
-    let (lossy, tq) = states().pop().unwrap();
-    let lossy_seen = feedthrough::observed(&lossy, tq);
+    // the drive's losses are on by default: their current-dependent terms follow it too
+    let (m, t) = states().swap_remove(2);
+    let seen = feedthrough::observed(&m, t);
     for out in [
         "drive.conduction_loss",
         "drive.switching_loss",
         "motor.copper_loss",
     ] {
-        assert!(lossy_seen.contains(&(out, "motor.speed_command")), "{out}");
+        assert!(seen.contains(&(out, "motor.speed_command")), "{out}");
     }
-    let (m, t) = states().swap_remove(2);
-    let seen = feedthrough::observed(&m, t);
+    // the DC-equivalent drive: no inverter loss to follow it
+    let (dc, tq) = states().pop().unwrap();
+    let dc_seen = feedthrough::observed(&dc, tq);
+    assert!(dc_seen.contains(&("motor.copper_loss", "motor.speed_command")));
+    assert!(
+        !dc_seen.iter().any(|(o, _)| o.starts_with("drive.")),
+        "{dc_seen:?}"
+    );
     for out in ["motor.torque", "motor.current", "motor.electrical_power"] {
         assert!(seen.contains(&(out, "motor.speed_command")), "{out}");
     }
