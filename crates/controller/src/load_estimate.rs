@@ -32,6 +32,26 @@
 //! pressure is below the model's cavitation threshold (no pressures connected, or the rig
 //! not running): the pressures then say nothing of the load.
 //!
+//! **From the feedback integrators** (`load_estimate.use_integrators`, off by default). The
+//! valve PI integrators hold, in steady motion, the share of each valve's opening the
+//! feed-forward got wrong. A cylinder force `F` larger than predicted leaves less pressure
+//! drop across the metering land whichever way the cylinder moves (extending, the cap side
+//! is fed against `F`; retracting, `F` lowers the rod-side pressure the land feeds), so the
+//! orifice needs more opening towards extension: the integrator `I_i` goes positive, by
+//! about `dF = 2 dP Ap I / x` (`load_estimate.integrator_gain`, [`INTEGRATOR_GAIN`]). That
+//! reads as joint torques `dF dxp/dq` and, through `J^-T` as above, as a hand force, which
+//! moves the filter's target: `f_raw = f_p + J^-T(..)` with the pressures' measurement
+//! `f_p`, or, without pressures (none connected, `load_estimate.use_pressures` false), the
+//! estimate itself, so that the filter integrates the integrators' share until they hold
+//! none: `f' = g J^-T(..) / T`. What it adds: a rig without pressure sensors, and what the
+//! pressures' model misses (the valve flow gain, friction the model lacks). Its cost: unlike
+//! the pressure path it is a closed loop through the arm (the estimate changes the opening,
+//! which changes the integrators), an outer integral loop around the PI loops, stable
+//! only by the same time-scale separation (the estimate's `T / (g dI/dF)` slower than the
+//! integrators' settling); and it reads nothing while a valve saturates (conditional
+//! integration holds the integrator) or the master's valve stands wide open. The study
+//! measures whether it helps.
+//!
 //! **Why it is stable.** The estimate enters only the feed-forward (the predicted forces, and
 //! from them the supply pressure, the openings and the motor speed): the feedback loops are
 //! unchanged. In quasi-static motion the measured force is set by the load, not by the supply
@@ -51,6 +71,11 @@ use crate::params::HydraulicModel;
 use arm_model::ArmParams;
 use serde::{Deserialize, Serialize};
 
+/// The integrator path's default gain, N per unit of valve opening: about `2 dP Ap / x` of the
+/// meter-in orifice (`dP` ~ 15 bar across it, `Ap` 2e-4 m^2, an opening `x` ~ 0.5), the cylinder
+/// force error that a steady integrator share of 1 makes up for.
+pub const INTEGRATOR_GAIN: f64 = 1000.0;
+
 /// The estimator's parameters.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct LoadEstimateParams {
@@ -63,6 +88,12 @@ pub struct LoadEstimateParams {
     /// A downward estimate enters the prediction as a payload mass at the hand (its inertia
     /// too), the rest as a hand force; false: all of it as a hand force.
     pub payload_as_mass: bool,
+    /// Measure the load from the chamber pressures (when connected and the supply is up).
+    pub use_pressures: bool,
+    /// Also learn from the valve PI integrators' steady share (module docs); off by default.
+    pub use_integrators: bool,
+    /// Cylinder force per unit of integrator (valve opening) the integrator path reads, N.
+    pub integrator_gain: f64,
 }
 
 impl Default for LoadEstimateParams {
@@ -72,6 +103,9 @@ impl Default for LoadEstimateParams {
             time_constant: 1.0,
             force_limit: 500.0,
             payload_as_mass: true,
+            use_pressures: true,
+            use_integrators: false,
+            integrator_gain: INTEGRATOR_GAIN,
         }
     }
 }
@@ -118,6 +152,8 @@ pub struct Instant<'a> {
     /// The hand force the controller is told of, N.
     pub known_force: [f64; 2],
     pub pressures: Pressures,
+    /// The valve PI integrators (their share of each valve's command, in opening).
+    pub integrals: [f64; 2],
 }
 
 /// What the load prediction takes with the estimate on, and this instant's measurement.
@@ -147,14 +183,30 @@ impl LoadEstimate {
             d,
             s.known_force,
         );
-        let raw = Self::raw(&Sample {
-            arm: s.arm,
-            hydraulics: h,
-            q: s.measured,
-            dxp_dq: d,
-            predicted,
-            pressures: s.pressures,
-        });
+        let p = s.params;
+        let from_pressures = if p.use_pressures {
+            Self::raw(&Sample {
+                arm: s.arm,
+                hydraulics: h,
+                q: s.measured,
+                dxp_dq: d,
+                predicted,
+                pressures: s.pressures,
+            })
+        } else {
+            None
+        };
+        // The integrators' share moves the filter's target beyond what the pressures say (or,
+        // without them, beyond the estimate itself: the filter then integrates it).
+        let raw = if p.use_integrators {
+            let base = from_pressures.unwrap_or(self.force);
+            let f = s.integrals.map(|i| p.integrator_gain * i);
+            hand_force_of(s.arm, s.measured, [f[0] * d[0], f[1] * d[1]])
+                .map(|c| [base[0] + c[0], base[1] + c[1]])
+                .or(from_pressures)
+        } else {
+            from_pressures
+        };
         let (m, f) = self.as_payload_and_force(s.params, s.arm.g);
         Applied {
             arm: ArmParams {
@@ -179,17 +231,7 @@ impl LoadEstimate {
             let measured = p.a[i] * h.ap[i] - p.b[i] * h.ar[i];
             (measured - s.predicted[i]) * s.dxp_dq[i]
         });
-        // J^T f = -r, J^T's columns the joint torques of unit hand forces along x and y
-        // (row i: joint i); solve by Cramer's rule.
-        let [a, c] = s.arm.hand_force_torques(s.q, [1.0, 0.0]);
-        let [b, d] = s.arm.hand_force_torques(s.q, [0.0, 1.0]);
-        let det = a * d - b * c;
-        let scale = (a * a + b * b + c * c + d * d).max(f64::MIN_POSITIVE);
-        if det.abs() < 1e-6 * scale {
-            return None;
-        }
-        let (r0, r1) = (-r[0], -r[1]);
-        Some([(r0 * d - b * r1) / det, (a * r1 - c * r0) / det])
+        hand_force_of(s.arm, s.q, r)
     }
 
     /// One sample of the filter towards `raw` (held if `None`), over `ts`.
@@ -240,6 +282,22 @@ impl LoadEstimate {
             ))
         }
     }
+}
+
+/// The hand force `f` whose joint torques the cylinders carry as an extra torque `r`
+/// (`J^T f = -r`, eqs 24-26), at angles `q`; `None` at a singular pose.
+fn hand_force_of(arm: &ArmParams, q: [f64; 2], r: [f64; 2]) -> Option<[f64; 2]> {
+    // J^T's columns the joint torques of unit hand forces along x and y (row i: joint i);
+    // solved by Cramer's rule.
+    let [a, c] = arm.hand_force_torques(q, [1.0, 0.0]);
+    let [b, d] = arm.hand_force_torques(q, [0.0, 1.0]);
+    let det = a * d - b * c;
+    let scale = (a * a + b * b + c * c + d * d).max(f64::MIN_POSITIVE);
+    if det.abs() < 1e-6 * scale || !(r[0].is_finite() && r[1].is_finite()) {
+        return None;
+    }
+    let (r0, r1) = (-r[0], -r[1]);
+    Some([(r0 * d - b * r1) / det, (a * r1 - c * r0) / det])
 }
 
 #[cfg(test)]
@@ -335,6 +393,60 @@ mod tests {
             pressures: Pressures::default(),
         };
         assert_eq!(LoadEstimate::raw(&s), None);
+    }
+
+    #[test]
+    fn the_integrator_path_reads_a_positive_integrator_as_more_cylinder_force() {
+        // Without pressures, each sample moves the estimate by the integrators' share mapped
+        // to the hand; with them off nothing moves; the mapping is J^-T of the torques.
+        let h = HydraulicModel::default();
+        let k = JointKinematics::hyq();
+        let arm = ArmParams::default();
+        let q = [-0.5, 1.6];
+        let mut p = LoadEstimateParams {
+            enabled: true,
+            use_pressures: false,
+            use_integrators: true,
+            ..LoadEstimateParams::default()
+        };
+        let instant = |p: &LoadEstimateParams, integrals| {
+            LoadEstimate::default()
+                .apply(&Instant {
+                    params: p,
+                    arm: &arm,
+                    hydraulics: &h,
+                    kinematics: &k,
+                    measured: q,
+                    qd: [0.0; 2],
+                    qdd: [0.0; 2],
+                    known_force: [0.0; 2],
+                    pressures: Pressures::default(),
+                    integrals,
+                })
+                .raw
+        };
+        let i = [0.02, -0.01];
+        let f = instant(&p, i).unwrap();
+        // the torques it stands for: -J^T f = g I dxp/dq
+        let d = [k[0].dxp_dq(q[0]), k[1].dxp_dq(q[1])];
+        let t = arm.hand_force_torques(q, f);
+        for j in 0..2 {
+            let expect = p.integrator_gain * i[j] * d[j];
+            assert!(
+                (-t[j] - expect).abs() < 1e-9 * expect.abs().max(1.0),
+                "{t:?}"
+            );
+        }
+        // twice the integrators, twice the step; none, none
+        let f2 = instant(&p, [2.0 * i[0], 2.0 * i[1]]).unwrap();
+        assert!((f2[0] - 2.0 * f[0]).abs() < 1e-9 && (f2[1] - 2.0 * f[1]).abs() < 1e-9);
+        assert_eq!(instant(&p, [0.0; 2]).unwrap(), [0.0, 0.0]);
+        p.use_integrators = false;
+        assert_eq!(
+            instant(&p, i),
+            None,
+            "no pressures, no integrators: nothing"
+        );
     }
 
     #[test]

@@ -294,6 +294,7 @@ impl Controller {
                 qdd,
                 known_force: hand_force,
                 pressures: self.inputs.pressures,
+                integrals: [self.pi[0].integral, self.pi[1].integral],
             });
             (a.arm, a.hand_force, a.raw)
         } else {

@@ -355,6 +355,13 @@ fn declare() -> Vec<V> {
             .unit("N", None).get_real(|m| m.outputs.load_estimate_force[1]),
         output("load_estimate.payload_mass", "The estimate as a payload mass, -force_y / model.gravity")
             .unit("kg", None).get_real(|m| m.outputs.load_estimate_mass),
+        // ---- appended: the load estimate's integrator path (issue 14) ------------------------
+        V::boolean("load_estimate.use_pressures", "The load estimate measures the load from the chamber pressure inputs (true, default); false: a rig without pressure sensors")
+            .tunable_parameter().get_bool(|m| m.params.load_estimate.use_pressures).set_bool(|m, x| m.params.load_estimate.use_pressures = x),
+        V::boolean("load_estimate.use_integrators", "The load estimate also learns from the valve PI integrators' steady share (a load the model misses makes them hold an opening); false (default): pressures only")
+            .tunable_parameter().get_bool(|m| m.params.load_estimate.use_integrators).set_bool(|m, x| m.params.load_estimate.use_integrators = x),
+        param("load_estimate.integrator_gain", "Cylinder force the integrator path reads per unit of valve integrator (opening)")
+            .unit("N", None).min(0.0).max(1e5).access(field!(m.params.load_estimate.integrator_gain)),
     ]
 }
 
