@@ -43,7 +43,11 @@
 //! moves the filter's target: `f_raw = f_p + J^-T(..)` with the pressures' measurement
 //! `f_p`, or, without pressures (none connected, `load_estimate.use_pressures` false), the
 //! estimate itself, so that the filter integrates the integrators' share until they hold
-//! none: `f' = g J^-T(..) / T`. What it adds: a rig without pressure sensors, and what the
+//! none: `f' = g J^-T(..) / T`. While one axis sets the supply pressure (VPVC's master), its
+//! integrator also makes up for the supply's flow errors (the motor's P term acts through
+//! it), so only the other axis is read: the least hand force that explains its torque,
+//! `-r_j c_j / |c_j|^2` (`c_j` row j of J^T); as the pose and the master change over a cycle
+//! both components are reached. What it adds: a rig without pressure sensors, and what the
 //! pressures' model misses (the valve flow gain, friction the model lacks). Its cost: unlike
 //! the pressure path it is a closed loop through the arm (the estimate changes the opening,
 //! which changes the integrators), an outer integral loop around the PI loops, stable
@@ -72,9 +76,10 @@ use arm_model::ArmParams;
 use serde::{Deserialize, Serialize};
 
 /// The integrator path's default gain, N per unit of valve opening: about `2 dP Ap / x` of the
-/// meter-in orifice (`dP` ~ 15 bar across it, `Ap` 2e-4 m^2, an opening `x` ~ 0.5), the cylinder
-/// force error that a steady integrator share of 1 makes up for.
-pub const INTEGRATOR_GAIN: f64 = 1000.0;
+/// meter-in orifice (`dP` ~ 15 bar across it, `Ap` 2e-4 m^2, an opening `x` ~ 0.3), the cylinder
+/// force error that a steady integrator share of 1 makes up for. (Sine test 3, no pressures:
+/// 1000 N converges too slowly for a 22 s run, 4000-8000 N overshoot the payload; the study.)
+pub const INTEGRATOR_GAIN: f64 = 2000.0;
 
 /// The estimator's parameters.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -154,6 +159,10 @@ pub struct Instant<'a> {
     pub pressures: Pressures,
     /// The valve PI integrators (their share of each valve's command, in opening).
     pub integrals: [f64; 2],
+    /// The axis that set the supply pressure at the last sample (VPVC's master), if any: its
+    /// integrator also makes up for the supply's flow errors (leakage, the motor's P term
+    /// acts through it), so the integrator path reads only the other axis then.
+    pub master: Option<usize>,
 }
 
 /// What the load prediction takes with the estimate on, and this instant's measurement.
@@ -201,8 +210,19 @@ impl LoadEstimate {
         let raw = if p.use_integrators {
             let base = from_pressures.unwrap_or(self.force);
             let f = s.integrals.map(|i| p.integrator_gain * i);
-            hand_force_of(s.arm, s.measured, [f[0] * d[0], f[1] * d[1]])
-                .map(|c| [base[0] + c[0], base[1] + c[1]])
+            let r = [f[0] * d[0], f[1] * d[1]];
+            let c = match s.master {
+                None => hand_force_of(s.arm, s.measured, r),
+                Some(m) => {
+                    // one axis read: the least hand force that explains its torque
+                    let j = 1 - m.min(1);
+                    let cx = s.arm.hand_force_torques(s.measured, [1.0, 0.0])[j];
+                    let cy = s.arm.hand_force_torques(s.measured, [0.0, 1.0])[j];
+                    let n = cx * cx + cy * cy;
+                    (n > 0.0 && r[j].is_finite()).then(|| [-r[j] * cx / n, -r[j] * cy / n])
+                }
+            };
+            c.map(|c| [base[0] + c[0], base[1] + c[1]])
                 .or(from_pressures)
         } else {
             from_pressures
@@ -422,6 +442,7 @@ mod tests {
                     known_force: [0.0; 2],
                     pressures: Pressures::default(),
                     integrals,
+                    master: None,
                 })
                 .raw
         };

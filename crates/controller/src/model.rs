@@ -295,6 +295,11 @@ impl Controller {
                 known_force: hand_force,
                 pressures: self.inputs.pressures,
                 integrals: [self.pi[0].integral, self.pi[1].integral],
+                master: match self.outputs.master_actuator {
+                    1 => Some(0),
+                    2 => Some(1),
+                    _ => None,
+                },
             });
             (a.arm, a.hand_force, a.raw)
         } else {

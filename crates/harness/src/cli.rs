@@ -355,11 +355,12 @@ pub fn main_with(cli: Cli) -> Result<()> {
             quick,
         } => {
             let fmus = Fmus::load(&fmu_dir.unwrap_or_else(default_fmu_dir))?;
-            let s = crate::study::run(quick, &fmus, jobs, true)?;
+            let s = crate::study::run(quick, &fmus, &out, jobs, true)?;
             crate::study::report::write(&s, &out)?;
             println!(
-                "{} runs in {:.1} s; wrote {}",
-                s.runs.len(),
+                "{} runs ({} made now) in {:.1} s; wrote {}",
+                s.runs,
+                s.ran,
                 s.wall_time_s,
                 out.join("study.md").display()
             );

@@ -344,3 +344,20 @@ values = [314.0, 78.5]
     let e = error_of(&text.replace("[314.0, 78.5]", "[314.0]"));
     assert!(e.contains("axis[1].values") && e.contains("zip"), "{e}");
 }
+
+/// A sweep without axes is its base once (and its baseline).
+#[test]
+fn a_sweep_without_axes_runs_its_base_once() {
+    let text = "name = \"one\"\nbase = \"sine-1-vpvc\"\nloads_to_controller = true\n\
+                [loads.\"hand.force_y\"]\ntype = \"constant\"\nvalue = -10.0\n";
+    let s = parse(text).unwrap();
+    let runs = sweep::plan(&s, &fmus()).unwrap();
+    assert_eq!(runs.len(), 2);
+    assert_eq!((runs[0].role, runs[1].role), (Role::Baseline, Role::Run));
+    assert!(runs[1].scenario.loads_to_controller && !runs[0].scenario.loads_to_controller);
+    assert!(runs
+        .iter()
+        .all(|r| r.scenario.loads.contains_key("hand.force_y")));
+    let e = error_of(&format!("sampling = \"zip\"\n{text}"));
+    assert!(e.contains("axis") && e.contains("zip"), "{e}");
+}

@@ -4,25 +4,170 @@
 //!   in cylinder damping Kf, leakage, bulk modulus, hose volume, valve flow gain; constant
 //!   and periodic hand forces the controller knows (a force sensor) or does not;
 //! - drive efficiency: the electrical saving of VPVC against FPVC per sine test, with the
-//!   drive's loss model (`plant::drive_losses`, BSM63N-class values) and without;
+//!   drive's loss model (`plant::drive_losses`, the plant's BSM63N-class default) and without
+//!   (the DC-equivalent drive, every loss coefficient 0);
 //! - the online load estimate (`controller::load_estimate`) on and off over the payload and
-//!   force ranges, and over its own time constant;
+//!   force ranges, over its own time constant, and from the valve integrators without the
+//!   pressure inputs;
 //! - a design study: the saving against pump displacement and hose volume.
 //!
-//! Every case is a [`Scenario`] built from the paper's sine tests ([`paper::sine_test`]) with
-//! parameters changed: [`cases`] lists them, [`run`] runs them all with
-//! [`paper::run_many_with`] (the runner is this one call: the sweep tool of issue 13 can run
-//! the same list), and [`report`] writes `study.md`, `study.csv` and the plots.
+//! Every experiment is a sweep file of `crates/harness/sweeps/study/` ([`FILES`], built into
+//! the binary), run by the sweep tool ([`crate::sweep::run`], resumable: each sweep's table
+//! is `<out>/sweeps/<name>/sweep.csv`, and a run another sweep of the study already made
+//! (same id) is taken from its table, not run again). [`report`] reads the tables' rows and
+//! writes `study.md`, `study.csv` and the plots.
 
 pub mod report;
 
-use crate::cosim::{Fmus, RunResult};
+use crate::cosim::Fmus;
 use crate::error::Result;
-use crate::paper::{self, run_many_with, CampaignOptions};
-use crate::scenario::{Load, Mode, Scenario};
-use std::f64::consts::PI;
+use crate::sweep::{self, table, Levels, Provenance, Sweep, SweepOptions};
+use std::collections::{HashMap, HashSet};
+use std::path::Path;
 
-/// The variant of the controller a case runs.
+/// The study's sweep files, by name, in run order.
+pub const FILES: [(&str, &str); NFILES] = [
+    ("payload", include_str!("../../sweeps/study/payload.toml")),
+    (
+        "payload-estimate-force",
+        include_str!("../../sweeps/study/payload-estimate-force.toml"),
+    ),
+    (
+        "payload-told",
+        include_str!("../../sweeps/study/payload-told.toml"),
+    ),
+    (
+        "payload-integrators",
+        include_str!("../../sweeps/study/payload-integrators.toml"),
+    ),
+    (
+        "model-cylinder_damping",
+        include_str!("../../sweeps/study/model-cylinder_damping.toml"),
+    ),
+    (
+        "model-leakage_coefficient",
+        include_str!("../../sweeps/study/model-leakage_coefficient.toml"),
+    ),
+    (
+        "model-bulk_modulus",
+        include_str!("../../sweeps/study/model-bulk_modulus.toml"),
+    ),
+    (
+        "model-supply_volume",
+        include_str!("../../sweeps/study/model-supply_volume.toml"),
+    ),
+    (
+        "model-valve_constant",
+        include_str!("../../sweeps/study/model-valve_constant.toml"),
+    ),
+    (
+        "model-cylinder_damping-test6",
+        include_str!("../../sweeps/study/model-cylinder_damping-test6.toml"),
+    ),
+    (
+        "model-leakage_coefficient-test6",
+        include_str!("../../sweeps/study/model-leakage_coefficient-test6.toml"),
+    ),
+    (
+        "model-bulk_modulus-test6",
+        include_str!("../../sweeps/study/model-bulk_modulus-test6.toml"),
+    ),
+    (
+        "model-supply_volume-test6",
+        include_str!("../../sweeps/study/model-supply_volume-test6.toml"),
+    ),
+    (
+        "model-valve_constant-test6",
+        include_str!("../../sweeps/study/model-valve_constant-test6.toml"),
+    ),
+    (
+        "force-fy-m40",
+        include_str!("../../sweeps/study/force-fy-m40.toml"),
+    ),
+    (
+        "force-fy-m40-known",
+        include_str!("../../sweeps/study/force-fy-m40-known.toml"),
+    ),
+    (
+        "force-fy-m20",
+        include_str!("../../sweeps/study/force-fy-m20.toml"),
+    ),
+    (
+        "force-fy-m20-known",
+        include_str!("../../sweeps/study/force-fy-m20-known.toml"),
+    ),
+    (
+        "force-fy-p20",
+        include_str!("../../sweeps/study/force-fy-p20.toml"),
+    ),
+    (
+        "force-fy-p20-known",
+        include_str!("../../sweeps/study/force-fy-p20-known.toml"),
+    ),
+    (
+        "force-fx-p30",
+        include_str!("../../sweeps/study/force-fx-p30.toml"),
+    ),
+    (
+        "force-fx-p30-known",
+        include_str!("../../sweeps/study/force-fx-p30-known.toml"),
+    ),
+    (
+        "force-fy-sine-0.1hz",
+        include_str!("../../sweeps/study/force-fy-sine-0.1hz.toml"),
+    ),
+    (
+        "force-fy-sine-0.1hz-known",
+        include_str!("../../sweeps/study/force-fy-sine-0.1hz-known.toml"),
+    ),
+    (
+        "force-fy-sine-0.5hz",
+        include_str!("../../sweeps/study/force-fy-sine-0.5hz.toml"),
+    ),
+    (
+        "force-fy-sine-0.5hz-known",
+        include_str!("../../sweeps/study/force-fy-sine-0.5hz-known.toml"),
+    ),
+    (
+        "electrical-test1",
+        include_str!("../../sweeps/study/electrical-test1.toml"),
+    ),
+    (
+        "electrical-test2",
+        include_str!("../../sweeps/study/electrical-test2.toml"),
+    ),
+    (
+        "electrical-test3",
+        include_str!("../../sweeps/study/electrical-test3.toml"),
+    ),
+    (
+        "electrical-test4",
+        include_str!("../../sweeps/study/electrical-test4.toml"),
+    ),
+    (
+        "electrical-test5",
+        include_str!("../../sweeps/study/electrical-test5.toml"),
+    ),
+    (
+        "electrical-test6",
+        include_str!("../../sweeps/study/electrical-test6.toml"),
+    ),
+    (
+        "estimator-time-constant",
+        include_str!("../../sweeps/study/estimator-time-constant.toml"),
+    ),
+    (
+        "design-displacement",
+        include_str!("../../sweeps/study/design-displacement.toml"),
+    ),
+    (
+        "design-hose",
+        include_str!("../../sweeps/study/design-hose.toml"),
+    ),
+];
+const NFILES: usize = 35;
+
+/// The variant of the controller a run is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Variant {
     /// FPVC at 38 bar (the paper's baseline).
@@ -31,13 +176,19 @@ pub enum Variant {
     Vpvc,
     /// VPVC told of the hand force (a force sensor: `loads_to_controller`).
     VpvcKnown,
-    /// VPVC with the online load estimate on.
+    /// VPVC with the online load estimate on (from the pressures, as by default).
     VpvcEstimate,
     /// VPVC with the load estimate on, all of it taken as a hand force
     /// (`load_estimate.payload_as_mass` false).
     VpvcEstimateForce,
     /// VPVC whose model is told of the payload (`model.hand.mass`): the best it can do.
     VpvcTold,
+    /// The estimate on with neither pressures nor integrators: it reads nothing.
+    VpvcEstimateNothing,
+    /// The estimate from the valve integrators only (no pressure inputs).
+    VpvcEstimateIntegrators,
+    /// The estimate from the pressures and the integrators.
+    VpvcEstimateBoth,
 }
 
 impl Variant {
@@ -49,12 +200,9 @@ impl Variant {
             Variant::VpvcEstimate => "VPVC + load estimate",
             Variant::VpvcEstimateForce => "VPVC + load estimate as a force",
             Variant::VpvcTold => "VPVC, payload in its model",
-        }
-    }
-    fn mode(self) -> Mode {
-        match self {
-            Variant::Fpvc => Mode::Fpvc,
-            _ => Mode::Vpvc,
+            Variant::VpvcEstimateNothing => "VPVC + estimate, nothing measured",
+            Variant::VpvcEstimateIntegrators => "VPVC + estimate from the integrators",
+            Variant::VpvcEstimateBoth => "VPVC + estimate from pressures and integrators",
         }
     }
 }
@@ -68,9 +216,10 @@ pub enum Group {
     Electrical,
     EstimatorBandwidth,
     Design,
+    Integrators,
 }
 
-/// One run of the study: what it varies (`param` = `x`), its variant, its scenario.
+/// What one row of a study sweep is: what it varies (`param` = `x`), its test, its variant.
 #[derive(Debug, Clone)]
 pub struct Case {
     pub group: Group,
@@ -80,17 +229,12 @@ pub struct Case {
     /// Sine test of Table 2 (1..=6).
     pub test: usize,
     pub variant: Variant,
-    /// With the drive's loss model.
+    /// With the drive's loss model (all but the DC-equivalent runs of part 4).
     pub losses: bool,
-    pub scenario: Scenario,
 }
 
 /// The test the robustness parts run (the issue's reference: the 0.5/0.6 Hz sine test 3).
 pub const REFERENCE_TEST: usize = 3;
-/// Payloads on the plant's hand the controller assumes absent, kg.
-pub const PAYLOADS: [f64; 7] = [0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0];
-/// Factors on the controller's model parameters (the plant keeps its values).
-pub const MODEL_FACTORS: [f64; 5] = [0.5, 0.707, 1.0, 1.414, 2.0];
 /// The model parameters the factors apply to, with their labels.
 pub const MODEL_PARAMETERS: [(&str, &str); 5] = [
     ("model.cylinder_damping", "damping Kf"),
@@ -101,247 +245,277 @@ pub const MODEL_PARAMETERS: [(&str, &str); 5] = [
 ];
 /// The robustness parts run these tests (the reference and the hardest).
 pub const MODEL_FACTOR_TESTS: [usize; 2] = [3, 6];
-/// Time constants of the load estimate, s.
-pub const ESTIMATOR_TIME_CONSTANTS: [f64; 5] = [0.03, 0.1, 0.3, 1.0, 3.0];
 /// Payload of the estimator-bandwidth part, kg.
 pub const ESTIMATOR_PAYLOAD: f64 = 2.0;
-/// Design factors on pump displacement and on hose volume.
-pub const DISPLACEMENT_FACTORS: [f64; 5] = [0.5, 0.75, 1.0, 1.5, 2.0];
-pub const HOSE_FACTORS: [f64; 5] = [0.25, 0.5, 1.0, 2.0, 4.0];
-
-/// The drive-loss parameters of a BSM63N-class motor on an IGBT inverter
-/// (`plant::drive_losses::DriveLosses::BSM63N_CLASS`; the harness knows the plant only
-/// through its variables, so the values are named here, checked against the plant's in
-/// `tests/study.rs`).
-pub const DRIVE_LOSSES: [(&str, f64); 9] = [
-    ("motor.friction_torque", 0.005),
-    ("motor.iron_hysteresis", 0.01),
-    ("motor.iron_eddy", 5e-5),
-    ("drive.switch_threshold", 0.9),
-    ("drive.switch_resistance", 0.06),
-    ("drive.switching_energy", 0.49e-3),
-    ("drive.switching_reference_current", 12.0),
-    ("drive.switching_reference_voltage", 480.0),
-    ("drive.switching_frequency", 10e3),
+/// The hand forces of part 3: (file slug, label).
+pub const HAND_FORCES: [(&str, &str); 6] = [
+    ("fy-m40", "Fy = -40 N"),
+    ("fy-m20", "Fy = -20 N"),
+    ("fy-p20", "Fy = +20 N"),
+    ("fx-p30", "Fx = +30 N"),
+    ("fy-sine-0.1hz", "Fy = +-20 N at 0.1 Hz"),
+    ("fy-sine-0.5hz", "Fy = +-20 N at 0.5 Hz"),
 ];
 
-/// The hand forces of the force part: (label, input, load).
-pub fn hand_forces() -> Vec<(String, &'static str, Load)> {
-    let c = |v: f64| Load::Constant { value: v };
-    let s = |a: f64, f: f64| Load::Sine {
-        min: -a,
-        max: a,
-        freq_hz: f,
-        phase_deg: 0.0,
-    };
-    vec![
-        ("Fy = -40 N".into(), "hand.force_y", c(-40.0)),
-        ("Fy = -20 N".into(), "hand.force_y", c(-20.0)),
-        ("Fy = +20 N".into(), "hand.force_y", c(20.0)),
-        ("Fx = +30 N".into(), "hand.force_x", c(30.0)),
-        ("Fy = +-20 N at 0.1 Hz".into(), "hand.force_y", s(20.0, 0.1)),
-        ("Fy = +-20 N at 0.5 Hz".into(), "hand.force_y", s(20.0, 0.5)),
-    ]
+/// The study's sweeps, parsed. `quick`: the CI size: sine test 3 only, the first hand force,
+/// and each axis of more than 3 levels cut to its last level.
+pub fn sweeps(quick: bool) -> Result<Vec<(&'static str, Sweep)>> {
+    let mut out = Vec::new();
+    for (name, text) in FILES {
+        if quick
+            && (name.ends_with("-test6")
+                || (name.starts_with("electrical-") && name != "electrical-test3")
+                || (name.starts_with("force-") && !name.starts_with("force-fy-m40")))
+        {
+            continue;
+        }
+        let mut s = Sweep::parse(
+            text,
+            &format!("crates/harness/sweeps/study/{name}.toml"),
+            Path::new("."),
+        )?;
+        if quick {
+            for a in &mut s.axes {
+                let l = sweep::levels(a);
+                if l.len() > 3 {
+                    a.levels = Levels::Values(vec![l[l.len() - 1]]);
+                }
+            }
+        }
+        out.push((name, s));
+    }
+    Ok(out)
 }
 
-fn case(group: Group, param: &str, x: f64, test: usize, variant: Variant, losses: bool) -> Case {
-    let mut s = paper::sine_test(test, variant.mode());
-    s.name = format!(
-        "study-{:?}-{}-{}-{}-{}{}",
-        group,
-        param.replace(['.', ' ', '=', '+', '/'], "_"),
-        x,
-        test,
-        format!("{variant:?}").to_lowercase(),
-        if losses { "-losses" } else { "" }
-    )
-    .to_lowercase()
-    .replace("__", "_");
-    if matches!(variant, Variant::VpvcEstimate | Variant::VpvcEstimateForce) {
-        s.controller.insert("load_estimate.enabled".into(), 1.0);
-    }
-    if variant == Variant::VpvcEstimateForce {
-        s.controller
-            .insert("load_estimate.payload_as_mass".into(), 0.0);
-    }
-    if losses {
-        for (k, v) in DRIVE_LOSSES {
-            s.plant.insert(k.into(), v);
-        }
-    }
-    s.record = vec![
-        "controller.load_estimate.payload_mass".into(),
-        "controller.load_estimate.force_x".into(),
-        "controller.load_estimate.force_y".into(),
-    ];
-    Case {
+/// What a row of sweep `file` is in the study (None: a row the report does not use).
+pub fn case_of(file: &str, row: &sweep::Row) -> Option<Case> {
+    let num = |c: &str| row.num(c);
+    let on = |c: &str| num(c) == Some(1.0);
+    let baseline = row.get("role") == "baseline";
+    let pick = |v: Variant| if baseline { Variant::Fpvc } else { v };
+    let case = |group, param: &str, x: f64, test, variant| Case {
         group,
         param: param.into(),
         x,
         test,
         variant,
-        losses,
-        scenario: s,
-    }
-}
-
-/// Every case of the study, the model parameters' nominal values from the controller's
-/// model description in `fmus`. `quick`: one point per part (a CI-sized version).
-pub fn cases(quick: bool, fmus: &Fmus) -> Result<Vec<Case>> {
-    let model_default = |name: &str| -> Result<f64> {
-        let v = fmus.controller.description.variable(name)?;
-        v.start.ok_or_else(|| crate::error::Error::Scenario {
-            origin: "study".into(),
-            reason: format!("controller parameter {name} declares no start value"),
-        })
+        losses: true,
     };
-    let pick = |xs: &[f64]| -> Vec<f64> {
-        if quick {
-            vec![*xs.last().expect("values")]
-        } else {
-            xs.to_vec()
-        }
-    };
-    let mut v = Vec::new();
     let t = REFERENCE_TEST;
-    let all = [
-        Variant::Fpvc,
-        Variant::Vpvc,
-        Variant::VpvcEstimate,
-        Variant::VpvcEstimateForce,
-        Variant::VpvcTold,
-    ];
-    for m in pick(&PAYLOADS) {
-        for variant in all {
-            let mut c = case(Group::Payload, "hand.mass", m, t, variant, false);
-            c.scenario.plant.insert("hand.mass".into(), m);
-            if variant == Variant::VpvcTold {
-                c.scenario.controller.insert("model.hand.mass".into(), m);
-            }
-            v.push(c);
+    let payload = || num("payload_kg");
+    Some(match file {
+        "payload" => {
+            let v = if on("estimate") {
+                Variant::VpvcEstimate
+            } else {
+                Variant::Vpvc
+            };
+            case(Group::Payload, "hand.mass", payload()?, t, pick(v))
         }
-    }
-    let tests: &[usize] = if quick { &[3] } else { &MODEL_FACTOR_TESTS };
-    for &test in tests {
-        v.push(case(
-            Group::ModelFactor,
-            "baseline",
-            1.0,
-            test,
-            Variant::Fpvc,
-            false,
-        ));
-        for (p, _) in MODEL_PARAMETERS {
-            let nominal = model_default(p)?;
-            for f in pick(&MODEL_FACTORS) {
-                let mut c = case(Group::ModelFactor, p, f, test, Variant::Vpvc, false);
-                c.scenario.controller.insert(p.into(), nominal * f);
-                v.push(c);
-            }
+        "payload-estimate-force" => case(
+            Group::Payload,
+            "hand.mass",
+            payload()?,
+            t,
+            pick(Variant::VpvcEstimateForce),
+        ),
+        "payload-told" => case(
+            Group::Payload,
+            "hand.mass",
+            payload()?,
+            t,
+            pick(Variant::VpvcTold),
+        ),
+        "payload-integrators" => {
+            let v = match (on("pressures"), on("integrators")) {
+                (false, false) => Variant::VpvcEstimateNothing,
+                (false, true) => Variant::VpvcEstimateIntegrators,
+                (true, false) => Variant::VpvcEstimate,
+                (true, true) => Variant::VpvcEstimateBoth,
+            };
+            case(Group::Integrators, "hand.mass", payload()?, t, pick(v))
         }
-    }
-    let forces = hand_forces();
-    let forces = if quick { &forces[..1] } else { &forces[..] };
-    for (i, (label, input, load)) in forces.iter().enumerate() {
-        for variant in [
-            Variant::Fpvc,
-            Variant::Vpvc,
-            Variant::VpvcKnown,
-            Variant::VpvcEstimate,
-            Variant::VpvcEstimateForce,
-        ] {
-            let mut c = case(Group::HandForce, label, i as f64, t, variant, false);
-            c.scenario.loads.insert(input.to_string(), load.clone());
-            c.scenario.loads_to_controller = variant == Variant::VpvcKnown;
-            v.push(c);
-        }
-    }
-    let tests: Vec<usize> = if quick { vec![3] } else { (1..=6).collect() };
-    for test in tests {
-        for losses in [false, true] {
-            for variant in [Variant::Fpvc, Variant::Vpvc] {
-                let mut c = case(
-                    Group::Electrical,
-                    "test",
-                    test as f64,
-                    test,
-                    variant,
-                    losses,
-                );
-                c.scenario.record.extend(
-                    crate::arm_pair::DRIVE_LOSS_OUTPUTS
-                        .iter()
-                        .map(|n| format!("plant.{n}")),
-                );
-                v.push(c);
-            }
-        }
-    }
-    for tc in pick(&ESTIMATOR_TIME_CONSTANTS) {
-        let mut c = case(
+        "estimator-time-constant" => case(
             Group::EstimatorBandwidth,
             "load_estimate.time_constant",
-            tc,
+            num("time_constant_s")?,
             t,
             Variant::VpvcEstimate,
-            false,
-        );
-        c.scenario
-            .plant
-            .insert("hand.mass".into(), ESTIMATOR_PAYLOAD);
-        c.scenario
-            .controller
-            .insert("load_estimate.time_constant".into(), tc);
-        v.push(c);
-    }
-    for f in pick(&DISPLACEMENT_FACTORS) {
-        for variant in [Variant::Fpvc, Variant::Vpvc] {
-            let mut c = case(Group::Design, "pump displacement", f, t, variant, true);
-            let dp = model_default("model.pump_displacement")? * f;
-            c.scenario.plant.insert("pump.displacement".into(), dp);
-            c.scenario
-                .controller
-                .insert("model.pump_displacement".into(), dp);
-            // FPVC's constant speed keeps its flow (1500 rpm at 1x), within 3000 rpm
-            let w = (1500.0 / f).min(3000.0) * PI / 30.0;
-            c.scenario.controller.insert("fpvc.motor_speed".into(), w);
-            v.push(c);
+        ),
+        "design-displacement" => case(
+            Group::Design,
+            "pump displacement",
+            num("displacement_factor")?,
+            t,
+            pick(Variant::Vpvc),
+        ),
+        "design-hose" => case(
+            Group::Design,
+            "hose volume",
+            num("hose_volume_factor")?,
+            t,
+            pick(Variant::Vpvc),
+        ),
+        f if f.starts_with("model-") => {
+            let (p, test) = match f["model-".len()..].strip_suffix("-test6") {
+                Some(p) => (p, 6),
+                None => (&f["model-".len()..], 3),
+            };
+            if baseline {
+                case(Group::ModelFactor, "baseline", 1.0, test, Variant::Fpvc)
+            } else {
+                let param = format!("model.{p}");
+                case(
+                    Group::ModelFactor,
+                    &param,
+                    num("factor")?,
+                    test,
+                    Variant::Vpvc,
+                )
+            }
         }
-    }
-    for f in pick(&HOSE_FACTORS) {
-        for variant in [Variant::Fpvc, Variant::Vpvc] {
-            let mut c = case(Group::Design, "hose volume", f, t, variant, true);
-            let vol = model_default("model.supply_volume")? * f;
-            c.scenario.plant.insert("supply.hose_volume".into(), vol);
-            c.scenario
-                .controller
-                .insert("model.supply_volume".into(), vol);
-            v.push(c);
+        f if f.starts_with("force-") => {
+            let slug = &f["force-".len()..];
+            let (slug, known) = match slug.strip_suffix("-known") {
+                Some(s) => (s, true),
+                None => (slug, false),
+            };
+            let i = HAND_FORCES.iter().position(|(s, _)| *s == slug)?;
+            let v = match (known, on("estimate"), on("as_mass")) {
+                (true, _, _) => Variant::VpvcKnown,
+                (false, false, _) => Variant::Vpvc,
+                (false, true, true) => Variant::VpvcEstimate,
+                (false, true, false) => Variant::VpvcEstimateForce,
+            };
+            case(Group::HandForce, HAND_FORCES[i].1, i as f64, t, pick(v))
         }
-    }
-    Ok(v)
+        f if f.starts_with("electrical-test") => {
+            let test: usize = f["electrical-test".len()..].parse().ok()?;
+            let mut c = case(
+                Group::Electrical,
+                "test",
+                test as f64,
+                test,
+                pick(Variant::Vpvc),
+            );
+            c.losses = on("losses");
+            c
+        }
+        _ => return None,
+    })
 }
 
-/// The results: each case with its run.
+/// The results: each row of the study's sweeps, with what it is.
 pub struct Study {
-    pub cases: Vec<Case>,
-    pub runs: Vec<RunResult>,
+    pub items: Vec<(Case, sweep::Row)>,
+    /// Distinct runs (by id) and those made by this call.
+    pub runs: usize,
+    pub ran: usize,
+    /// Of this call, s.
     pub wall_time_s: f64,
 }
 
-/// Runs every case (`jobs` threads; 0: one per core).
-pub fn run(quick: bool, fmus: &Fmus, jobs: usize, progress: bool) -> Result<Study> {
-    let cases = cases(quick, fmus)?;
-    let scenarios: Vec<Scenario> = cases.iter().map(|c| c.scenario.clone()).collect();
-    let opts = CampaignOptions {
-        jobs,
-        progress,
-        ..Default::default()
-    };
-    let c = run_many_with(&scenarios, fmus, &opts)?;
+/// Runs every sweep of the study into `out/sweeps/<name>/` (`jobs` threads; 0: one per core):
+/// a run already in its table, or in an earlier sweep's of this study, is not run again.
+pub fn run(quick: bool, fmus: &Fmus, out: &Path, jobs: usize, progress: bool) -> Result<Study> {
+    let start = std::time::Instant::now();
+    let all = sweeps(quick)?;
+    // Rows by run id (and the tail their recordings were summarised over).
+    let mut made: HashMap<(String, String), sweep::Row> = HashMap::new();
+    let (mut items, mut ids, mut ran) = (Vec::new(), HashSet::new(), 0);
+    for (k, (name, sw)) in all.iter().enumerate() {
+        let dir = out.join("sweeps").join(&sw.name);
+        let tail = format!("{:?}", sw.record_tail);
+        seed(sw, fmus, &dir, |id| {
+            made.get(&(id.to_string(), tail.clone()))
+        })?;
+        if progress {
+            eprintln!("study [{}/{}] {}", k + 1, all.len(), sw.name);
+        }
+        let opts = SweepOptions {
+            jobs,
+            progress,
+            ..Default::default()
+        };
+        let o = sweep::run(sw, fmus, &dir, &opts)?;
+        ran += o.ran;
+        let how = format!(
+            "by `harness study`: {} runs made, {} reused, {} threads",
+            o.ran, o.reused, o.jobs
+        );
+        let p = Provenance {
+            planned: o.planned,
+            missing: o.planned.saturating_sub(o.rows.len()),
+            how,
+        };
+        sweep::finish(sw, &o.rows, &p, &dir)?;
+        for r in o.rows {
+            if r.failed() {
+                eprintln!(
+                    "study: {} run {} failed: {}",
+                    sw.name,
+                    r.id(),
+                    r.get("error")
+                );
+                continue;
+            }
+            ids.insert(r.id().to_string());
+            made.insert((r.id().to_string(), tail.clone()), r.clone());
+            if let Some(c) = case_of(name, &r) {
+                items.push((c, r));
+            }
+        }
+    }
     Ok(Study {
-        cases,
-        runs: c.runs,
-        wall_time_s: c.wall_time_s,
+        items,
+        runs: ids.len(),
+        ran,
+        wall_time_s: start.elapsed().as_secs_f64(),
     })
+}
+
+/// Puts into `dir`'s table the runs of `sw`'s plan it lacks and `made` holds (the same
+/// scenario on the same FMUs, so the same result; the sweep tool then reuses them), and
+/// drops the runs the plan no longer has.
+fn seed<'a>(
+    sw: &Sweep,
+    fmus: &Fmus,
+    dir: &Path,
+    made: impl Fn(&str) -> Option<&'a sweep::Row>,
+) -> Result<()> {
+    let path = dir.join(sweep::TABLE);
+    let plan = sweep::plan(sw, fmus)?;
+    let planned: HashSet<&str> = plan.iter().map(|r| r.id.as_str()).collect();
+    // The study's own table: rows of runs no longer planned (other FMUs, an edited sweep
+    // file) are stale, and dropped (the sweep tool would refuse the table).
+    let mut rows = table::read(&path)?;
+    let before = rows.len();
+    rows.retain(|r| planned.contains(r.id()));
+    let mut changed = rows.len() != before;
+    if changed {
+        eprintln!(
+            "study: {}: {} stale runs dropped from {}",
+            sw.name,
+            before - rows.len(),
+            path.display()
+        );
+    }
+    let have: HashSet<String> = rows.iter().map(|r| r.id().to_string()).collect();
+    for r in plan {
+        if have.contains(&r.id) {
+            continue;
+        }
+        if let Some(row) = made(&r.id) {
+            let mut row = row.clone();
+            row.0.insert("index".into(), r.index.to_string());
+            rows.push(row);
+            changed = true;
+        }
+    }
+    if changed {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| crate::error::Error::io(dir.display().to_string(), e))?;
+        table::write(&path, table::columns(sw), &rows)?;
+    }
+    Ok(())
 }

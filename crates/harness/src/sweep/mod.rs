@@ -47,7 +47,7 @@ pub use plan::{plan, run_id, PlannedRun, Role, Selection};
 pub use report::Provenance;
 pub use run::{merge, run, SweepOptions, SweepOutcome, TABLE};
 pub use sample::{levels, points};
-pub use spec::{Axis, Levels, Sampling, Sweep, Target, DEFAULT_PLOTS};
+pub use spec::{Axis, Kind, Levels, Sampling, Sweep, Target, DEFAULT_PLOTS};
 pub use table::Row;
 
 use crate::error::Result;

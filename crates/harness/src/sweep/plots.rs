@@ -305,7 +305,8 @@ pub fn write(sweep: &Sweep, rows: &[Row], out: &Path) -> Result<Vec<PathBuf>> {
             line_plot(&p, &title, &a.name, metric, &pts).map_err(|e| fail(&p, e))?;
             files.push(p);
         }
-        if sweep.axes.len() >= 2 {
+        // (zipped axes move together: no map)
+        if sweep.axes.len() >= 2 && sweep.sampling != super::spec::Sampling::Zip {
             let (a, b) = (&sweep.axes[0].name, &sweep.axes[1].name);
             let pts = samples(rows, &[a, b], metric);
             if pts.is_empty() {

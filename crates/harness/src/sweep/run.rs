@@ -77,7 +77,12 @@ fn run_one(sweep: &Sweep, r: &PlannedRun, fmus: &Fmus) -> std::result::Result<Ou
 }
 
 /// The rows of `path` that belong to `runs`, their plan columns brought up to date.
-fn kept_rows(path: &Path, runs: &[PlannedRun], retry_failed: bool) -> Result<Vec<Row>> {
+fn kept_rows(
+    sweep: &Sweep,
+    path: &Path,
+    runs: &[PlannedRun],
+    retry_failed: bool,
+) -> Result<Vec<Row>> {
     let by_id: HashMap<&str, &PlannedRun> = runs.iter().map(|r| (r.id.as_str(), r)).collect();
     let mut seen = HashSet::new();
     let mut kept = Vec::new();
@@ -90,8 +95,17 @@ fn kept_rows(path: &Path, runs: &[PlannedRun], retry_failed: bool) -> Result<Vec
         if (retry_failed && row.failed()) || !seen.insert(r.id.clone()) {
             continue;
         }
+        // The plan's columns from the plan: a row may come from another sweep's table that
+        // made the same run (same id), under other axes.
         row.0.insert("index".into(), r.index.to_string());
         row.0.insert("point".into(), r.point.to_string());
+        row.0.insert("role".into(), r.role.label().into());
+        row.0
+            .insert("baseline".into(), r.baseline.clone().unwrap_or_default());
+        for (a, v) in sweep.axes.iter().zip(&r.values) {
+            row.0
+                .insert(a.name.clone(), v.map_or(String::new(), table::num));
+        }
         kept.push(row);
     }
     // The table is rewritten: rows of another sweep (or of this one with other settings, or
@@ -126,7 +140,7 @@ pub fn run(sweep: &Sweep, fmus: &Fmus, out: &Path, opts: &SweepOptions) -> Resul
     let runs = plan(sweep, fmus)?;
     std::fs::create_dir_all(out).map_err(|e| Error::io(out.display().to_string(), e))?;
     let path = out.join(TABLE);
-    let kept = kept_rows(&path, &runs, opts.retry_failed)?;
+    let kept = kept_rows(sweep, &path, &runs, opts.retry_failed)?;
     let done: HashSet<String> = kept.iter().map(|r| r.id().to_string()).collect();
     let selected: Vec<&PlannedRun> = runs
         .iter()

@@ -34,6 +34,9 @@ struct SpecFile {
     /// Variables recorded in every run, each summarised in the table (`mean:<v>`, `range:<v>`).
     #[serde(default)]
     record: Vec<String>,
+    /// Summarise the recorded variables over the run's last `record_tail` s (default: the
+    /// metrics window).
+    record_tail: Option<f64>,
     #[serde(default)]
     sampling: Sampling,
     samples: Option<usize>,
@@ -234,6 +237,8 @@ pub struct Sweep {
     /// Variables recorded in every run and summarised in the table (`controller.<name>` or
     /// `plant.<name>`).
     pub record: Vec<String>,
+    /// Over the run's last this many seconds (None: the metrics window).
+    pub record_tail: Option<f64>,
 }
 
 /// Metric columns plotted when the file names none.
@@ -368,8 +373,18 @@ impl Sweep {
                 ))
             }
         };
-        if f.axes.is_empty() {
-            return Err(err(origin, "axis", "no [[axis]]: nothing to sweep"));
+        if let Some(t) = f.record_tail {
+            if !(t.is_finite() && t > 0.0) {
+                return Err(err(origin, "record_tail", format!("{t} must be > 0 s")));
+            }
+        }
+        // No axis: one point, the base (and its baseline) as it is.
+        if f.axes.is_empty() && f.sampling != Sampling::Grid {
+            return Err(err(
+                origin,
+                "axis",
+                "lhs, random and zip sampling need axes",
+            ));
         }
         let mut axes = Vec::new();
         for (i, a) in f.axes.into_iter().enumerate() {
@@ -428,6 +443,7 @@ impl Sweep {
             plots,
             fixed,
             record: f.record,
+            record_tail: f.record_tail,
         })
     }
 
@@ -495,8 +511,16 @@ impl Sweep {
                 Some((_, n)) => (p, n),
                 None => (p, r.as_str()),
             };
-            md.variable(n)
+            let v = md
+                .variable(n)
                 .map_err(|e| err(&self.origin, "record", e.to_string()))?;
+            if v.var_type != VarType::Real {
+                return Err(err(
+                    &self.origin,
+                    "record",
+                    format!("{r} is not a Real variable: only Real ones are recorded"),
+                ));
+            }
         }
         Ok(())
     }

@@ -27,8 +27,8 @@ pub struct Outcome {
     pub recorded: Vec<(String, f64)>,
 }
 
-/// The summaries of a recorded variable `v`: its time mean over the metrics window, and its
-/// range (max - min) there.
+/// The summaries of a recorded variable `v`: its time mean over the metrics window (or the
+/// run's last `record_tail` s), and its range (max - min) there.
 pub fn record_columns(v: &str) -> [String; 2] {
     [format!("mean:{v}"), format!("range:{v}")]
 }
@@ -37,16 +37,20 @@ pub fn record_columns(v: &str) -> [String; 2] {
 pub fn recorded(sweep: &Sweep, res: &crate::cosim::RunResult) -> Vec<(String, f64)> {
     let rec = &res.recording;
     let t = &rec.time;
-    let t0 = res.metrics.window_s[0];
+    let end = t.last().copied().unwrap_or(0.0);
+    let t0 = sweep
+        .record_tail
+        .map_or(res.metrics.window_s[0], |tail| end - tail);
     let i = t.partition_point(|&s| s < t0);
     let mut out = Vec::new();
     for v in &sweep.record {
         let [m, r] = record_columns(v);
         let (mean, range) = rec.get(v).map_or((f64::NAN, f64::NAN), |x| {
-            let tail = &x[i.min(x.len())..];
+            let i = i.min(x.len());
+            let tail = &x[i..];
             let lo = tail.iter().copied().fold(f64::INFINITY, f64::min);
             let hi = tail.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-            (time_mean(t, x, t0), hi - lo)
+            (time_mean(&t[i..], tail, t0), hi - lo)
         });
         out.push((m, mean));
         out.push((r, range));
