@@ -32,7 +32,7 @@
 //!
 //! Library: [`Sweep::from_file`], [`run`] (the runs, the table), [`merge`] (shards' tables into
 //! one), [`finish`] (figures and report), [`plan`] (the runs and their ids).
-//! Files: `spec.rs` the file, `sample.rs` the points, `plan.rs` the runs, `run.rs` running and
+//! Files: `spec.rs` the file, `value.rs` its parameter values, `sample.rs` the points, `plan.rs` the runs, `run.rs` running and
 //! merging, `table.rs` sweep.csv, `plots.rs`, `report.rs`.
 
 mod plan;
@@ -42,13 +42,15 @@ mod run;
 mod sample;
 mod spec;
 pub mod table;
+mod value;
 
 pub use plan::{plan, run_id, PlannedRun, Role, Selection};
 pub use report::Provenance;
 pub use run::{merge, run, SweepOptions, SweepOutcome, TABLE};
 pub use sample::{levels, points};
-pub use spec::{Axis, Kind, Levels, Sampling, Sweep, Target, DEFAULT_PLOTS};
+pub use spec::{Axis, Levels, Sampling, Sweep, Target, DEFAULT_PLOTS};
 pub use table::Row;
+pub use value::Kind;
 
 use crate::error::Result;
 use std::path::{Path, PathBuf};
