@@ -41,6 +41,14 @@ pub const FILES: [(&str, &str); NFILES] = [
         include_str!("../../sweeps/study/payload-integrators.toml"),
     ),
     (
+        "integrators-force-fy-p20",
+        include_str!("../../sweeps/study/integrators-force-fy-p20.toml"),
+    ),
+    (
+        "integrators-force-fy-sine-0.1hz",
+        include_str!("../../sweeps/study/integrators-force-fy-sine-0.1hz.toml"),
+    ),
+    (
         "model-cylinder_damping",
         include_str!("../../sweeps/study/model-cylinder_damping.toml"),
     ),
@@ -165,7 +173,7 @@ pub const FILES: [(&str, &str); NFILES] = [
         include_str!("../../sweeps/study/design-hose.toml"),
     ),
 ];
-const NFILES: usize = 35;
+const NFILES: usize = 37;
 
 /// The variant of the controller a run is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -217,6 +225,7 @@ pub enum Group {
     EstimatorBandwidth,
     Design,
     Integrators,
+    IntegratorsForce,
 }
 
 /// What one row of a study sweep is: what it varies (`param` = `x`), its test, its variant.
@@ -265,7 +274,8 @@ pub fn sweeps(quick: bool) -> Result<Vec<(&'static str, Sweep)>> {
         if quick
             && (name.ends_with("-test6")
                 || (name.starts_with("electrical-") && name != "electrical-test3")
-                || (name.starts_with("force-") && !name.starts_with("force-fy-m40")))
+                || (name.starts_with("force-") && !name.starts_with("force-fy-m40"))
+                || name.starts_with("integrators-force-"))
         {
             continue;
         }
@@ -334,6 +344,22 @@ pub fn case_of(file: &str, row: &sweep::Row) -> Option<Case> {
                 (true, true) => Variant::VpvcEstimateBoth,
             };
             case(Group::Integrators, "hand.mass", payload()?, t, pick(v))
+        }
+        f if f.starts_with("integrators-force-") => {
+            let slug = &f["integrators-force-".len()..];
+            let i = HAND_FORCES.iter().position(|(s, _)| *s == slug)?;
+            let v = if on("integrators") {
+                Variant::VpvcEstimateIntegrators
+            } else {
+                Variant::VpvcEstimateNothing
+            };
+            case(
+                Group::IntegratorsForce,
+                HAND_FORCES[i].1,
+                i as f64,
+                t,
+                pick(v),
+            )
         }
         "estimator-time-constant" => case(
             Group::EstimatorBandwidth,

@@ -472,6 +472,37 @@ fn integrators(w: &mut String, idx: &Index) {
             cell(get(Variant::VpvcEstimateBoth), true)
         );
     }
+    let _ = writeln!(
+        w,
+        "\nUnder a hand force the controller is not told of, no pressures:\n"
+    );
+    let _ = writeln!(w, "| hand force | FPVC err / W | integrators off: err / W | on: err / W / saving / kg (range) |");
+    let _ = writeln!(w, "|---|---|---|---|");
+    for (i, (_, label)) in super::HAND_FORCES.iter().enumerate() {
+        let get = |v: Variant| {
+            idx.find(|c| c.group == Group::IntegratorsForce && c.x == i as f64 && c.variant == v)
+        };
+        let (Some(f), Some(off), Some(on)) = (
+            get(Variant::Fpvc),
+            get(Variant::VpvcEstimateNothing),
+            get(Variant::VpvcEstimateIntegrators),
+        ) else {
+            continue;
+        };
+        let _ = writeln!(
+            w,
+            "| {label} | {} / {:.1} | {} / {:.1} | {} / {:.1} / {} / {:.2} ({:.2}) |",
+            errs(&f),
+            f.hydraulic_w,
+            errs(&off),
+            off.hydraulic_w,
+            errs(&on),
+            on.hydraulic_w,
+            pct(saving(Some(f.hydraulic_w), Some(on.hydraulic_w))),
+            on.estimate_kg.0,
+            on.estimate_kg.1
+        );
+    }
     let _ = writeln!(w);
 }
 
