@@ -9,15 +9,17 @@
 //! #                                 # "none": no baseline
 //! duration = 6.0                    # optional: override the base's (and baseline's) duration,
 //! startup = 1.0                     # start-up,
-//! [controller]                      # and parameters, fixed for the whole sweep
-//! [plant]
-//! sampling = "grid"                 # grid (default) | lhs | random, these with samples = N, seed = S
+//! [controller]                      # and parameters, fixed for the whole sweep (a number
+//! [plant]                           # for a Real, an integer, true/false for a Boolean)
+//! # [loads."hand.force_y"], loads_to_controller, record = [..]: loads, a force sensor,
+//! # variables summarised in the table (docs/sweeps.md)
+//! sampling = "grid"                 # grid (default) | zip | lhs | random, these with samples = N, seed = S
 //!
 //! [[axis]]
 //! name = "displacement"             # the column (default: the first parameter's name)
 //! plant = "pump.displacement"       # plant parameter(s) set to the axis's value
 //! controller = "model.pump_displacement"   # controller parameter(s) set to the same value
-//! values = [2e-6, 3e-6]             # a list, or range = [lo, hi] (+ steps = n on a grid, log = true)
+//! values = [2e-6, 3e-6]             # a list ([false, true] for a Boolean), or range = [lo, hi] (+ steps = n on a grid, log = true)
 //!
 //! [[axis]]                          # a mismatch: the plant's payload moves, the controller's
 //! plant = "hand.mass"               # model of it stays at the base value
@@ -30,7 +32,7 @@
 //!
 //! Library: [`Sweep::from_file`], [`run`] (the runs, the table), [`merge`] (shards' tables into
 //! one), [`finish`] (figures and report), [`plan`] (the runs and their ids).
-//! Files: `spec.rs` the file, `sample.rs` the points, `plan.rs` the runs, `run.rs` running and
+//! Files: `spec.rs` the file, `value.rs` its parameter values, `sample.rs` the points, `plan.rs` the runs, `run.rs` running and
 //! merging, `table.rs` sweep.csv, `plots.rs`, `report.rs`.
 
 mod plan;
@@ -40,6 +42,7 @@ mod run;
 mod sample;
 mod spec;
 pub mod table;
+mod value;
 
 pub use plan::{plan, run_id, PlannedRun, Role, Selection};
 pub use report::Provenance;
@@ -47,6 +50,7 @@ pub use run::{merge, run, SweepOptions, SweepOutcome, TABLE};
 pub use sample::{levels, points};
 pub use spec::{Axis, Levels, Sampling, Sweep, Target, DEFAULT_PLOTS};
 pub use table::Row;
+pub use value::Kind;
 
 use crate::error::Result;
 use std::path::{Path, PathBuf};

@@ -5,10 +5,9 @@
 
 use super::plan::{plan, PlannedRun, Selection};
 use super::spec::Sweep;
-use super::table::{self, Row};
+use super::table::{self, Outcome, Row};
 use crate::cosim::{run_scenario_with, Fmus, RunOptions};
 use crate::error::{Error, Result};
-use crate::metrics::RunMetrics;
 use rayon::prelude::*;
 use std::collections::{HashMap, HashSet};
 use std::path::Path;
@@ -56,13 +55,16 @@ pub struct SweepOutcome {
     pub jobs: usize,
 }
 
-/// One run: its metrics, or why it failed.
-fn run_one(r: &PlannedRun, fmus: &Fmus) -> std::result::Result<RunMetrics, String> {
+/// One run: its metrics and the summaries of the sweep's recorded variables, or why it failed.
+fn run_one(sweep: &Sweep, r: &PlannedRun, fmus: &Fmus) -> std::result::Result<Outcome, String> {
     let opts = RunOptions::default();
     match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         run_scenario_with(&r.scenario, fmus, &opts)
     })) {
-        Ok(Ok(res)) => Ok(res.metrics),
+        Ok(Ok(res)) => Ok(Outcome {
+            recorded: table::recorded(sweep, &res),
+            metrics: res.metrics,
+        }),
         Ok(Err(e)) => Err(e.to_string()),
         Err(p) => Err(format!(
             "the master panicked: {}",
@@ -75,7 +77,12 @@ fn run_one(r: &PlannedRun, fmus: &Fmus) -> std::result::Result<RunMetrics, Strin
 }
 
 /// The rows of `path` that belong to `runs`, their plan columns brought up to date.
-fn kept_rows(path: &Path, runs: &[PlannedRun], retry_failed: bool) -> Result<Vec<Row>> {
+fn kept_rows(
+    sweep: &Sweep,
+    path: &Path,
+    runs: &[PlannedRun],
+    retry_failed: bool,
+) -> Result<Vec<Row>> {
     let by_id: HashMap<&str, &PlannedRun> = runs.iter().map(|r| (r.id.as_str(), r)).collect();
     let mut seen = HashSet::new();
     let mut kept = Vec::new();
@@ -88,8 +95,17 @@ fn kept_rows(path: &Path, runs: &[PlannedRun], retry_failed: bool) -> Result<Vec
         if (retry_failed && row.failed()) || !seen.insert(r.id.clone()) {
             continue;
         }
+        // The plan's columns from the plan: a row may come from another sweep's table that
+        // made the same run (same id), under other axes.
         row.0.insert("index".into(), r.index.to_string());
         row.0.insert("point".into(), r.point.to_string());
+        row.0.insert("role".into(), r.role.label().into());
+        row.0
+            .insert("baseline".into(), r.baseline.clone().unwrap_or_default());
+        for (a, v) in sweep.axes.iter().zip(&r.values) {
+            row.0
+                .insert(a.name.clone(), v.map_or(String::new(), table::num));
+        }
         kept.push(row);
     }
     // The table is rewritten: rows of another sweep (or of this one with other settings, or
@@ -124,7 +140,7 @@ pub fn run(sweep: &Sweep, fmus: &Fmus, out: &Path, opts: &SweepOptions) -> Resul
     let runs = plan(sweep, fmus)?;
     std::fs::create_dir_all(out).map_err(|e| Error::io(out.display().to_string(), e))?;
     let path = out.join(TABLE);
-    let kept = kept_rows(&path, &runs, opts.retry_failed)?;
+    let kept = kept_rows(sweep, &path, &runs, opts.retry_failed)?;
     let done: HashSet<String> = kept.iter().map(|r| r.id().to_string()).collect();
     let selected: Vec<&PlannedRun> = runs
         .iter()
@@ -153,7 +169,7 @@ pub fn run(sweep: &Sweep, fmus: &Fmus, out: &Path, opts: &SweepOptions) -> Resul
         todo.par_iter()
             .map(|r| {
                 let t0 = Instant::now();
-                let outcome = run_one(r, fmus);
+                let outcome = run_one(sweep, r, fmus);
                 let row = table::row(sweep, r, &outcome, t0.elapsed().as_secs_f64());
                 writer
                     .lock()
