@@ -6,13 +6,11 @@
 
 use controller::Controller;
 use fmi_export::sys::*;
-use fmi_export::testing::silent_callbacks;
+use fmi_export::testing::initializing_instance;
 use fmi_export::{ffi, CoSimModel};
 use model_description::{Causality, Kind};
 use std::f64::consts::PI;
-use std::ffi::CString;
 use std::hint::black_box;
-use std::ptr::null;
 
 const TS: f64 = 1e-3;
 
@@ -81,27 +79,10 @@ fn main() {
         .map(|(i, _)| i as u32)
         .collect();
     let mut out = vec![0.0; outputs.len()];
-    let cb = Box::leak(Box::new(silent_callbacks()));
-    let name = CString::new("steps").expect("no NUL");
-    let guid = CString::new(Controller::guid()).expect("no NUL");
     let ok = fmi2Status_fmi2OK;
     // SAFETY: the component lives until free_instance below; every slice outlives its call.
     unsafe {
-        let c = ffi::instantiate::<Controller>(
-            name.as_ptr(),
-            fmi2Type_fmi2CoSimulation,
-            guid.as_ptr(),
-            null(),
-            cb,
-            0,
-            0,
-        );
-        assert!(!c.is_null());
-        assert_eq!(
-            ffi::setup_experiment::<Controller>(c, 0, 0.0, 0.0, 0, 0.0),
-            ok
-        );
-        assert_eq!(ffi::enter_initialization_mode::<Controller>(c), ok);
+        let c = initializing_instance::<Controller>("steps");
         let m = vr("mode");
         assert_eq!(ffi::set_integer::<Controller>(c, &m, 1, &mode), ok);
         let d = demand(0.0);

@@ -9,12 +9,10 @@
 
 use controller::{Controller, Mode};
 use fmi_export::sys::*;
-use fmi_export::testing::silent_callbacks;
+use fmi_export::testing::initializing_instance;
 use fmi_export::{ffi, CoSimModel};
 use model_description::{Causality, Kind};
 use std::f64::consts::PI;
-use std::ffi::CString;
-use std::ptr::null;
 
 const TS: f64 = 1e-3;
 
@@ -60,27 +58,10 @@ fn kept_and_deferred_evaluations_equal_fresh_ones_bit_for_bit() {
             })
             .collect()
     };
-    let cb = Box::leak(Box::new(silent_callbacks()));
-    let name = CString::new("kept").unwrap();
-    let guid = CString::new(Controller::guid()).unwrap();
     for mode in [Mode::Fpvc, Mode::Vpvc] {
         // SAFETY: the component lives until free_instance; every slice outlives its call.
         unsafe {
-            let c = ffi::instantiate::<Controller>(
-                name.as_ptr(),
-                fmi2Type_fmi2CoSimulation,
-                guid.as_ptr(),
-                null(),
-                cb,
-                0,
-                0,
-            );
-            assert!(!c.is_null());
-            assert_eq!(
-                ffi::setup_experiment::<Controller>(c, 0, 0.0, 0.0, 0, 0.0),
-                ok
-            );
-            assert_eq!(ffi::enter_initialization_mode::<Controller>(c), ok);
+            let c = initializing_instance::<Controller>("kept");
             let m = mode as i32;
             assert_eq!(ffi::set_integer::<Controller>(c, &mode_vr, 1, &m), ok);
             let d = demand(0.0);

@@ -23,14 +23,15 @@ pub fn silent_callbacks() -> fmi2CallbackFunctions {
     }
 }
 
-/// An initialised instance of `M`, its first input set to `input`, stepped for 20 ms at
-/// 1 ms, and the bytes of its serialized state.
+/// A Co-Simulation instance of `M` named `name`, without a logger, its experiment set up
+/// from t = 0 and in initialization mode.
 ///
 /// # Safety
 /// The component is live until the caller frees it with `ffi::free_instance::<M>`.
-pub unsafe fn stepped_instance<M: CoSimModel>(input: f64) -> (fmi2Component, Vec<u8>) {
+pub unsafe fn initializing_instance<M: CoSimModel>(name: &str) -> fmi2Component {
+    // The callbacks must outlive the instance, which the caller frees.
     let cb = Box::leak(Box::new(silent_callbacks()));
-    let name = CString::new("test").expect("no NUL");
+    let name = CString::new(name).expect("no NUL");
     let guid = CString::new(M::guid()).expect("no NUL");
     let c = ffi::instantiate::<M>(
         name.as_ptr(),
@@ -44,6 +45,16 @@ pub unsafe fn stepped_instance<M: CoSimModel>(input: f64) -> (fmi2Component, Vec
     assert!(!c.is_null());
     assert_eq!(ffi::setup_experiment::<M>(c, 0, 0.0, 0.0, 0, 0.0), OK);
     assert_eq!(ffi::enter_initialization_mode::<M>(c), OK);
+    c
+}
+
+/// An initialised instance of `M`, its first input set to `input`, stepped for 20 ms at
+/// 1 ms, and the bytes of its serialized state.
+///
+/// # Safety
+/// The component is live until the caller frees it with `ffi::free_instance::<M>`.
+pub unsafe fn stepped_instance<M: CoSimModel>(input: f64) -> (fmi2Component, Vec<u8>) {
+    let c = initializing_instance::<M>("test");
     assert_eq!(ffi::exit_initialization_mode::<M>(c), OK);
     let vr = M::variables()
         .iter()

@@ -538,17 +538,23 @@ impl System {
                 })?;
             }
             if self.order.reread[c] {
-                let side = &mut self.sides[c];
-                timed(self.time_exchange, &mut self.exchange_s[c], || {
-                    if full {
-                        side.read_outputs()
-                    } else {
-                        side.read_linked()
-                    }
-                })?;
+                self.read_side(c, full)?;
             }
         }
         Ok(())
+    }
+
+    /// Reads component `c`'s outputs: all of them at a recorded point (`full`), else only
+    /// those another component takes.
+    fn read_side(&mut self, c: usize, full: bool) -> Result<()> {
+        let side = &mut self.sides[c];
+        timed(self.time_exchange, &mut self.exchange_s[c], || {
+            if full {
+                side.read_outputs()
+            } else {
+                side.read_linked()
+            }
+        })
     }
 
     /// One communication step: fmi2DoStep on each component in order, the outputs read at
@@ -578,14 +584,7 @@ impl System {
         for k in 0..self.order.step.len() {
             let c = self.order.step[k];
             if self.order.early[c] {
-                let side = &mut self.sides[c];
-                timed(self.time_exchange, &mut self.exchange_s[c], || {
-                    if full {
-                        side.read_outputs()
-                    } else {
-                        side.read_linked()
-                    }
-                })?;
+                self.read_side(c, full)?;
             }
         }
         self.evaluate_sources();
