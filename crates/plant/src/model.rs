@@ -513,8 +513,17 @@ impl Plant {
             .arm_balance_residual(self.arm_energy_change())
     }
 
-    /// Advances the plant by `h` with the inputs held. Does not allocate.
+    /// Advances the plant by `h` with the inputs held, the outputs at the end up to date.
+    /// Does not allocate.
     pub fn advance(&mut self, h: f64) -> Result<(), String> {
+        self.integrate(h)?;
+        self.update_outputs();
+        Ok(())
+    }
+
+    /// [`Self::advance`] without the outputs: the state at the end, `out` left as it was
+    /// (for the FMU, whose next get computes them from the inputs set by then).
+    pub fn integrate(&mut self, h: f64) -> Result<(), String> {
         if !(h > 0.0 && h.is_finite()) {
             return Err(format!(
                 "communication step must be positive and finite, got {h}"
@@ -545,7 +554,6 @@ impl Plant {
                 |y| project(&p, y),
             )?,
         }
-        self.update_outputs();
         Ok(())
     }
 }
@@ -606,6 +614,16 @@ impl fmi_export::CoSimModel for Plant {
 
     fn do_step(&mut self, _t: f64, h: f64) -> Result<(), String> {
         self.advance(h)
+    }
+
+    /// The step needs no outputs (it reads the state and the inputs only), and the outputs
+    /// at its end are left to calculate_values at the next get: one evaluation of them per
+    /// communication step, from the inputs as they are when read, instead of one before the
+    /// step (from the inputs just set, never read) and one after it.
+    const STEP_DEFERS_VALUES: bool = true;
+
+    fn do_step_current(&mut self, _t: f64, h: f64, _current: bool) -> Result<(), String> {
+        self.integrate(h)
     }
 
     fn step_warnings(&self, _h: f64) -> u32 {

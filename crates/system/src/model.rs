@@ -144,14 +144,13 @@ impl ArmSystem {
         self.dirty.plant = true;
     }
 
-    /// The plant over `h` from the present point (its outputs brought up to date first if
-    /// anything was set, as the export layer does before a step).
+    /// The plant over `h` from the present point, its outputs at the end up to date
+    /// (`Plant::do_step`). Its step reads only its state and inputs
+    /// (`Plant::STEP_DEFERS_VALUES`), so, as the export layer does for it, no
+    /// calculate_values before it.
     fn plant_step(&mut self, t: f64, h: f64) -> Result<(), String> {
-        if self.dirty.plant {
-            self.plant.calculate_values(t);
-            self.dirty.plant = false;
-        }
         self.plant.do_step(t, h).map_err(in_system_names::<Plt>)?;
+        self.dirty.plant = false;
         self.warnings |= self.plant.step_warnings(h);
         Ok(())
     }
