@@ -1,6 +1,7 @@
 //! Rigid-body dynamics of the planar two-link arm: paper eqs 24-25 (Lagrange), with the
 //! gravity terms of the hanging mount (arm-parameters.md 1.5).
 
+use crate::pose::{Pose, SinCos};
 use serde::{Deserialize, Serialize};
 
 /// Masses, inertias and lengths of the two-link arm with a point-like hand.
@@ -56,11 +57,21 @@ impl ArmParams {
         self.m2 * self.c2 + self.m3 * self.l2
     }
 
+    /// Inertia of forearm + hand about the elbow axis.
+    fn forearm_inertia(&self) -> f64 {
+        self.i2 + self.i3 + self.m2 * self.c2 * self.c2 + self.m3 * self.l2 * self.l2
+    }
+
     /// Inertia matrix `M(q)` of eqs 24-25 (symmetric, positive definite).
     pub fn mass_matrix(&self, q: [f64; 2]) -> [[f64; 2]; 2] {
-        // Inertia of forearm + hand about the elbow axis.
-        let j2 = self.i2 + self.i3 + self.m2 * self.c2 * self.c2 + self.m3 * self.l2 * self.l2;
-        let h = self.l1 * self.forearm_moment() * q[1].cos();
+        self.mass_matrix_at(&Pose::new(q))
+    }
+
+    /// [`Self::mass_matrix`] at a pose.
+    #[inline]
+    pub fn mass_matrix_at(&self, pose: &Pose) -> [[f64; 2]; 2] {
+        let j2 = self.forearm_inertia();
+        let h = self.l1 * self.forearm_moment() * pose.joint[1].cos;
         let m11 = self.i1
             + self.m1 * self.c1 * self.c1
             + (self.m2 + self.m3) * self.l1 * self.l1
@@ -75,7 +86,7 @@ impl ArmParams {
     /// diagonal is then too). Zero for a massless arm, or for point masses with the upper arm's on the
     /// shoulder axis and the forearm's at its end.
     pub fn least_mass_matrix_determinant(&self) -> f64 {
-        let j2 = self.i2 + self.i3 + self.m2 * self.c2 * self.c2 + self.m3 * self.l2 * self.l2;
+        let j2 = self.forearm_inertia();
         let a = self.i1 + self.m1 * self.c1 * self.c1 + (self.m2 + self.m3) * self.l1 * self.l1;
         let h = self.l1 * self.forearm_moment();
         a * j2 - h * h
@@ -83,7 +94,13 @@ impl ArmParams {
 
     /// Velocity (Coriolis and centrifugal) terms of eqs 24-25.
     pub fn coriolis(&self, q: [f64; 2], qd: [f64; 2]) -> [f64; 2] {
-        let s = self.l1 * self.forearm_moment() * q[1].sin();
+        self.coriolis_at(&Pose::new(q), qd)
+    }
+
+    /// [`Self::coriolis`] at a pose.
+    #[inline]
+    pub fn coriolis_at(&self, pose: &Pose, qd: [f64; 2]) -> [f64; 2] {
+        let s = self.l1 * self.forearm_moment() * pose.joint[1].sin;
         [
             -s * (qd[1] * qd[1] + 2.0 * qd[0] * qd[1]),
             s * qd[0] * qd[0],
@@ -94,63 +111,69 @@ impl ArmParams {
     /// joints must supply to hold the arm still; positive for q > 0 because gravity pulls the
     /// arm back towards q = 0.
     pub fn gravity(&self, q: [f64; 2]) -> [f64; 2] {
-        let g2 = self.g * self.forearm_moment() * (q[0] + q[1]).sin();
-        let g1 = self.g
-            * (self.m1 * self.c1 * (q[0] + self.eps_m1).sin()
-                + (self.m2 + self.m3) * self.l1 * q[0].sin())
-            + g2;
-        [g1, g2]
+        Body::new(*self).gravity(&Pose::new(q))
     }
 
     /// Potential energy of the hanging arm relative to the pivot height (`dV/dq = G`).
     pub fn potential_energy(&self, q: [f64; 2]) -> f64 {
-        -self.g
-            * (self.m1 * self.c1 * (q[0] + self.eps_m1).cos()
-                + (self.m2 + self.m3) * self.l1 * q[0].cos()
-                + self.forearm_moment() * (q[0] + q[1]).cos())
+        Body::new(*self).potential_energy(&Pose::new(q))
     }
 
     /// Kinetic energy `qd' M(q) qd / 2`.
     pub fn kinetic_energy(&self, q: [f64; 2], qd: [f64; 2]) -> f64 {
-        let m = self.mass_matrix(q);
+        self.kinetic_energy_at(&Pose::new(q), qd)
+    }
+
+    /// [`Self::kinetic_energy`] at a pose.
+    pub fn kinetic_energy_at(&self, pose: &Pose, qd: [f64; 2]) -> f64 {
+        let m = self.mass_matrix_at(pose);
         0.5 * (m[0][0] * qd[0] * qd[0] + 2.0 * m[0][1] * qd[0] * qd[1] + m[1][1] * qd[1] * qd[1])
     }
 
     /// Joint torques for a motion: `tau = M qdd + C + G` (eqs 24-25, hanging mount).
     pub fn inverse_dynamics(&self, q: [f64; 2], qd: [f64; 2], qdd: [f64; 2]) -> [f64; 2] {
-        let m = self.mass_matrix(q);
-        let c = self.coriolis(q, qd);
-        let g = self.gravity(q);
-        [
-            m[0][0] * qdd[0] + m[0][1] * qdd[1] + c[0] + g[0],
-            m[1][0] * qdd[0] + m[1][1] * qdd[1] + c[1] + g[1],
-        ]
+        Body::new(*self).inverse_dynamics(&Pose::new(q), qd, qdd)
     }
 
     /// The hand point in the world frame: origin on the shoulder axis, y vertically up, x
     /// horizontal, q = 0 hanging down: `x = L1 sin q1 + L2 sin(q1 + q2)`,
     /// `y = -L1 cos q1 - L2 cos(q1 + q2)`, m.
     pub fn hand_position(&self, q: [f64; 2]) -> [f64; 2] {
-        let s = q[0] + q[1];
+        self.hand_position_at(&Pose::new(q))
+    }
+
+    /// [`Self::hand_position`] at a pose.
+    #[inline]
+    pub fn hand_position_at(&self, pose: &Pose) -> [f64; 2] {
+        let (q1, s) = (pose.joint[0], pose.forearm);
         [
-            self.l1 * q[0].sin() + self.l2 * s.sin(),
-            -self.l1 * q[0].cos() - self.l2 * s.cos(),
+            self.l1 * q1.sin + self.l2 * s.sin,
+            -self.l1 * q1.cos - self.l2 * s.cos,
         ]
     }
 
     /// The hand Jacobian `J = d(x, y)/d(q1, q2)`, rows x and y.
     pub fn hand_jacobian(&self, q: [f64; 2]) -> [[f64; 2]; 2] {
-        let s = q[0] + q[1];
-        let (c2, s2) = (self.l2 * s.cos(), self.l2 * s.sin());
-        [
-            [self.l1 * q[0].cos() + c2, c2],
-            [self.l1 * q[0].sin() + s2, s2],
-        ]
+        self.hand_jacobian_at(&Pose::new(q))
+    }
+
+    /// [`Self::hand_jacobian`] at a pose.
+    #[inline]
+    pub fn hand_jacobian_at(&self, pose: &Pose) -> [[f64; 2]; 2] {
+        let (q1, s) = (pose.joint[0], pose.forearm);
+        let (c2, s2) = (self.l2 * s.cos, self.l2 * s.sin);
+        [[self.l1 * q1.cos + c2, c2], [self.l1 * q1.sin + s2, s2]]
     }
 
     /// The hand velocity `J qd`, m/s.
     pub fn hand_velocity(&self, q: [f64; 2], qd: [f64; 2]) -> [f64; 2] {
-        let j = self.hand_jacobian(q);
+        self.hand_velocity_at(&Pose::new(q), qd)
+    }
+
+    /// [`Self::hand_velocity`] at a pose.
+    #[inline]
+    pub fn hand_velocity_at(&self, pose: &Pose, qd: [f64; 2]) -> [f64; 2] {
+        let j = self.hand_jacobian_at(pose);
         [
             j[0][0] * qd[0] + j[0][1] * qd[1],
             j[1][0] * qd[0] + j[1][1] * qd[1],
@@ -159,7 +182,13 @@ impl ArmParams {
 
     /// Generalized forces of a force `f` (world frame, N) on the hand: `J^T f`, N m.
     pub fn hand_force_torques(&self, q: [f64; 2], f: [f64; 2]) -> [f64; 2] {
-        let j = self.hand_jacobian(q);
+        self.hand_force_torques_at(&Pose::new(q), f)
+    }
+
+    /// [`Self::hand_force_torques`] at a pose.
+    #[inline]
+    pub fn hand_force_torques_at(&self, pose: &Pose, f: [f64; 2]) -> [f64; 2] {
+        let j = self.hand_jacobian_at(pose);
         [
             j[0][0] * f[0] + j[1][0] * f[1],
             j[0][1] * f[0] + j[1][1] * f[1],
@@ -169,9 +198,65 @@ impl ArmParams {
     /// Joint accelerations under joint torques: `qdd = M^-1 (tau - C - G)`, the 2x2 system
     /// solved by Cramer's rule (M is positive definite for any physical parameter set).
     pub fn forward_dynamics(&self, q: [f64; 2], qd: [f64; 2], tau: [f64; 2]) -> [f64; 2] {
-        let m = self.mass_matrix(q);
-        let c = self.coriolis(q, qd);
-        let g = self.gravity(q);
+        Body::new(*self).forward_dynamics(&Pose::new(q), qd, tau)
+    }
+}
+
+/// [`ArmParams`] with the sine and cosine of the upper arm's CoG angle `eps_m1` taken once
+/// (build it once, evaluate at many poses): the terms that need it (gravity, potential
+/// energy, the dynamics) from a [`Pose`] without a libm call. [`ArmParams`]' functions of
+/// `q` are these at `Pose::new(q)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Body {
+    pub params: ArmParams,
+    cog: SinCos,
+}
+
+impl Body {
+    pub fn new(params: ArmParams) -> Self {
+        Body {
+            params,
+            cog: SinCos::of(params.eps_m1),
+        }
+    }
+
+    /// [`ArmParams::gravity`] at a pose.
+    #[inline]
+    pub fn gravity(&self, pose: &Pose) -> [f64; 2] {
+        let p = &self.params;
+        let q1 = pose.joint[0];
+        let g2 = p.g * p.forearm_moment() * pose.forearm.sin;
+        let g1 = p.g * (p.m1 * p.c1 * q1.plus(self.cog).sin + (p.m2 + p.m3) * p.l1 * q1.sin) + g2;
+        [g1, g2]
+    }
+
+    /// [`ArmParams::potential_energy`] at a pose.
+    pub fn potential_energy(&self, pose: &Pose) -> f64 {
+        let p = &self.params;
+        let q1 = pose.joint[0];
+        -p.g * (p.m1 * p.c1 * q1.plus(self.cog).cos
+            + (p.m2 + p.m3) * p.l1 * q1.cos
+            + p.forearm_moment() * pose.forearm.cos)
+    }
+
+    /// [`ArmParams::inverse_dynamics`] at a pose.
+    #[inline]
+    pub fn inverse_dynamics(&self, pose: &Pose, qd: [f64; 2], qdd: [f64; 2]) -> [f64; 2] {
+        let m = self.params.mass_matrix_at(pose);
+        let c = self.params.coriolis_at(pose, qd);
+        let g = self.gravity(pose);
+        [
+            m[0][0] * qdd[0] + m[0][1] * qdd[1] + c[0] + g[0],
+            m[1][0] * qdd[0] + m[1][1] * qdd[1] + c[1] + g[1],
+        ]
+    }
+
+    /// [`ArmParams::forward_dynamics`] at a pose.
+    #[inline]
+    pub fn forward_dynamics(&self, pose: &Pose, qd: [f64; 2], tau: [f64; 2]) -> [f64; 2] {
+        let m = self.params.mass_matrix_at(pose);
+        let c = self.params.coriolis_at(pose, qd);
+        let g = self.gravity(pose);
         let r0 = tau[0] - c[0] - g[0];
         let r1 = tau[1] - c[1] - g[1];
         let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
@@ -220,6 +305,46 @@ mod tests {
             let t = p.hand_force_torques(q, f);
             let v = p.hand_velocity(q, qd);
             assert!((t[0] * qd[0] + t[1] * qd[1] - (f[0] * v[0] + f[1] * v[1])).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn pose_forms_are_the_direct_formulas_to_rounding() {
+        let p = ArmParams {
+            m3: 0.4,
+            l2: 0.36,
+            ..ArmParams::default()
+        };
+        for k in 0..100 {
+            let q = [-1.6 + 0.031 * k as f64, 0.2 + 0.027 * k as f64];
+            let s = q[0] + q[1];
+            let g2 = p.g * p.forearm_moment() * s.sin();
+            let g1 = p.g
+                * (p.m1 * p.c1 * (q[0] + p.eps_m1).sin() + (p.m2 + p.m3) * p.l1 * q[0].sin())
+                + g2;
+            let v = -p.g
+                * (p.m1 * p.c1 * (q[0] + p.eps_m1).cos()
+                    + (p.m2 + p.m3) * p.l1 * q[0].cos()
+                    + p.forearm_moment() * s.cos());
+            let hand = [
+                p.l1 * q[0].sin() + p.l2 * s.sin(),
+                -p.l1 * q[0].cos() - p.l2 * s.cos(),
+            ];
+            let close = |a: f64, b: f64, scale: f64| (a - b).abs() <= 4e-16 * scale;
+            let g = p.gravity(q);
+            assert!(close(g[0], g1, 10.0) && close(g[1], g2, 10.0), "{q:?}");
+            assert!(close(p.potential_energy(q), v, 10.0), "{q:?}");
+            let h = p.hand_position(q);
+            assert!(
+                close(h[0], hand[0], 1.0) && close(h[1], hand[1], 1.0),
+                "{q:?}"
+            );
+            // M and C take cos q2 and sin q2 as libm gives them: the same bits.
+            let m = p.mass_matrix(q);
+            assert_eq!(
+                m[1][0],
+                p.forearm_inertia() + p.l1 * p.forearm_moment() * q[1].cos()
+            );
         }
     }
 

@@ -1,6 +1,7 @@
 //! Cylinder mounting geometry: the triangle joint axis - pivot 1 - pivot 2 of each joint
 //! (arm-parameters.md 1.3, from robotlib's HyQ model).
 
+use crate::pose::SinCos;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -124,6 +125,60 @@ impl CylinderMount {
     }
 }
 
+/// Where a cylinder is at one joint angle.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Lever {
+    /// Pin-to-pin length c(q), m.
+    pub length: f64,
+    /// Rod extension xp, m.
+    pub extension: f64,
+    /// dxp/dq, m/rad, signed.
+    pub dxp_dq: f64,
+}
+
+/// A mount with the constants of its triangle taken once (build it once, evaluate at many
+/// angles): since `gamma(q) = offset +- q`, its cosine and sine follow from those of the
+/// offset and of `q` (angle sums), so [`Self::at`] gives the length, extension and lever of
+/// [`CylinderMount::length`], [`CylinderMount::extension`] and [`CylinderMount::dxp_dq`]
+/// (to rounding) from the sine and cosine of `q` with one square root and no libm call.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MountTerms {
+    /// Of gamma's offset.
+    offset: SinCos,
+    /// dgamma/dq.
+    sign: f64,
+    /// a^2 + b^2.
+    sides: f64,
+    /// a b.
+    ab: f64,
+    retracted_length: f64,
+}
+
+impl MountTerms {
+    pub fn new(m: &CylinderMount) -> Self {
+        let (offset, sign) = m.gamma(0.0);
+        MountTerms {
+            offset: SinCos::of(offset),
+            sign,
+            sides: m.a * m.a + m.b * m.b,
+            ab: m.a * m.b,
+            retracted_length: m.retracted_length,
+        }
+    }
+
+    /// The cylinder at the joint angle whose sine and cosine are `q`.
+    #[inline]
+    pub fn at(&self, q: SinCos) -> Lever {
+        let gamma = self.offset.plus(q.times_sign(self.sign));
+        let length = (self.sides - 2.0 * self.ab * gamma.cos).sqrt();
+        Lever {
+            length,
+            extension: length - self.retracted_length,
+            dxp_dq: self.ab * gamma.sin / length * self.sign,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -199,6 +254,24 @@ mod tests {
                     Joint::Elbow => assert!(m.dxp_dq(q) < 0.0),
                 }
                 assert_eq!(m.lever_arm(q), m.dxp_dq(q).abs());
+            }
+        }
+    }
+
+    #[test]
+    fn mount_terms_are_the_mounts_to_rounding() {
+        for m in [CylinderMount::shoulder(), CylinderMount::elbow()] {
+            let t = MountTerms::new(&m);
+            for k in 0..=200 {
+                let q = deg(-80.0 + 230.0 * k as f64 / 200.0);
+                let l = t.at(SinCos::of(q));
+                assert!((l.length - m.length(q)).abs() < 1e-16, "{:?} {q}", m.joint);
+                assert!(
+                    (l.extension - m.extension(q)).abs() < 1e-16,
+                    "{:?} {q}",
+                    m.joint
+                );
+                assert!((l.dxp_dq - m.dxp_dq(q)).abs() < 1e-16, "{:?} {q}", m.joint);
             }
         }
     }

@@ -9,7 +9,9 @@
 
 mod arm;
 mod cylinder;
+mod pose;
 pub mod rig;
 
-pub use arm::ArmParams;
-pub use cylinder::{CylinderMount, Joint};
+pub use arm::{ArmParams, Body};
+pub use cylinder::{CylinderMount, Joint, Lever, MountTerms};
+pub use pose::{Pose, SinCos};

@@ -2,7 +2,7 @@
 //! model (hanging mount, arm-parameters.md 1.5), less what a known force on the hand
 //! supplies, turned into cylinder forces.
 
-use arm_model::ArmParams;
+use arm_model::{ArmParams, Body, Pose};
 
 /// The largest hand force component the prediction takes, N (the declared range of
 /// `hand.force_x/y`): a larger one is clamped to it, so that no finite input makes a
@@ -25,8 +25,10 @@ pub fn cylinder_forces(
     dxp_dq: [f64; 2],
     f: [f64; 2],
 ) -> [f64; 2] {
-    let tau = arm.inverse_dynamics(q, qd, qdd);
-    let jtf = arm.hand_force_torques(q, f);
+    // one pose for both (its sines and cosines taken once)
+    let pose = Pose::new(q);
+    let tau = Body::new(*arm).inverse_dynamics(&pose, qd, qdd);
+    let jtf = arm.hand_force_torques_at(&pose, f);
     std::array::from_fn(|i| (tau[i] - jtf[i]) / dxp_dq[i] + kf * (dxp_dq[i] * qd[i]))
 }
 

@@ -5,7 +5,7 @@
 //! the hand point in the world frame of [`ArmParams::hand_position`] and torques on the
 //! joints, positive towards a positive angle.
 
-use arm_model::{ArmParams, CylinderMount};
+use arm_model::{ArmParams, Body, CylinderMount, MountTerms, Pose};
 use serde::{Deserialize, Serialize};
 
 /// Where the cylinders are for a joint state.
@@ -19,11 +19,15 @@ pub struct CylinderKinematics {
     pub v: [f64; 2],
 }
 
-/// The arm and its two cylinder mounts.
+/// The arm and its two cylinder mounts, with their constants taken once ([`Body`],
+/// [`MountTerms`]): every function of a state takes a [`Pose`] (two `sin_cos`), the rest
+/// is products of those (angle sums), no further libm call.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Arm {
     pub body: ArmParams,
     pub mounts: [CylinderMount; 2],
+    dynamics: Body,
+    levers: [MountTerms; 2],
 }
 
 /// What acts on the arm from outside (the plant's load inputs).
@@ -36,27 +40,39 @@ pub struct Loads {
 }
 
 impl Arm {
-    /// The generalized forces of the loads at `q`: `J^T F + tau_ext`, N m. Without a hand
+    pub fn new(body: ArmParams, mounts: [CylinderMount; 2]) -> Self {
+        Arm {
+            body,
+            mounts,
+            dynamics: Body::new(body),
+            levers: [MountTerms::new(&mounts[0]), MountTerms::new(&mounts[1])],
+        }
+    }
+
+    /// The generalized forces of the loads at `pose`: `J^T F + tau_ext`, N m. Without a hand
     /// force the Jacobian is not evaluated (and the sum is the torques exactly).
     #[inline]
-    pub fn load_torques(&self, q: [f64; 2], loads: &Loads) -> [f64; 2] {
+    pub fn load_torques(&self, pose: &Pose, loads: &Loads) -> [f64; 2] {
         let t = loads.joint_torque;
         if loads.hand_force == [0.0; 2] {
             return t;
         }
-        let f = self.body.hand_force_torques(q, loads.hand_force);
+        let f = self.body.hand_force_torques_at(pose, loads.hand_force);
         [f[0] + t[0], f[1] + t[1]]
     }
 
+    /// The cylinders at `pose` with the joint rates `qd`.
     #[inline]
-    pub fn kinematics(&self, q: [f64; 2], qd: [f64; 2]) -> CylinderKinematics {
-        let mut k = CylinderKinematics::default();
-        for i in 0..2 {
-            k.xp[i] = self.mounts[i].extension(q[i]);
-            k.dxp_dq[i] = self.mounts[i].dxp_dq(q[i]);
-            k.v[i] = k.dxp_dq[i] * qd[i];
+    pub fn kinematics(&self, pose: &Pose, qd: [f64; 2]) -> CylinderKinematics {
+        let l = [
+            self.levers[0].at(pose.joint[0]),
+            self.levers[1].at(pose.joint[1]),
+        ];
+        CylinderKinematics {
+            xp: [l[0].extension, l[1].extension],
+            dxp_dq: [l[0].dxp_dq, l[1].dxp_dq],
+            v: [l[0].dxp_dq * qd[0], l[1].dxp_dq * qd[1]],
         }
-        k
     }
 
     /// Joint accelerations under the rod forces `f` (N, positive pushing out) and the
@@ -64,29 +80,29 @@ impl Arm {
     #[inline]
     pub fn accelerations(
         &self,
-        q: [f64; 2],
+        pose: &Pose,
         qd: [f64; 2],
         k: &CylinderKinematics,
         f: [f64; 2],
         load: [f64; 2],
     ) -> [f64; 2] {
         let tau = [f[0] * k.dxp_dq[0] + load[0], f[1] * k.dxp_dq[1] + load[1]];
-        self.body.forward_dynamics(q, qd, tau)
+        self.dynamics.forward_dynamics(pose, qd, tau)
     }
 
     /// Rod forces that hold the arm still at `q` under gravity and the loads (statics:
     /// `F dxp/dq = G(q) - J^T F_hand - tau_ext`).
     pub fn holding_forces(&self, q: [f64; 2], loads: &Loads) -> [f64; 2] {
-        let g = self.body.gravity(q);
-        let l = self.load_torques(q, loads);
-        [
-            (g[0] - l[0]) / self.mounts[0].dxp_dq(q[0]),
-            (g[1] - l[1]) / self.mounts[1].dxp_dq(q[1]),
-        ]
+        let pose = Pose::new(q);
+        let g = self.dynamics.gravity(&pose);
+        let l = self.load_torques(&pose, loads);
+        let k = self.kinematics(&pose, [0.0; 2]);
+        [(g[0] - l[0]) / k.dxp_dq[0], (g[1] - l[1]) / k.dxp_dq[1]]
     }
 
     /// Mechanical energy (kinetic + potential) of the arm, J.
     pub fn energy(&self, q: [f64; 2], qd: [f64; 2]) -> f64 {
-        self.body.kinetic_energy(q, qd) + self.body.potential_energy(q)
+        let pose = Pose::new(q);
+        self.body.kinetic_energy_at(&pose, qd) + self.dynamics.potential_energy(&pose)
     }
 }

@@ -27,6 +27,7 @@ use crate::arm::Arm;
 use crate::integrator::rosenbrock::LinearlyImplicit;
 use crate::model::{idx, Inputs, N};
 use crate::params::Params;
+use arm_model::Pose;
 use nalgebra::{SMatrix, SVector, LU, U11};
 use serde::{Deserialize, Serialize};
 
@@ -217,6 +218,8 @@ pub fn stiff_block(p: &Params, arm: &Arm, u: &Inputs, y: &[f64; N], j: &mut SMat
         j[(PS, W)] = s.displacement; // scaled below
     }
 
+    let pose = Pose::new([y[Q[0]], y[Q[1]]]);
+    let kin = arm.kinematics(&pose, [y[QD[0]], y[QD[1]]]);
     // partials of the joint torques by each joint's own pressures, angle and rate
     let (mut tau_p, mut tau_q, mut tau_qd) = ([[0.0; 2]; 2], [0.0; 2], [0.0; 2]);
     for i in 0..2 {
@@ -274,9 +277,7 @@ pub fn stiff_block(p: &Params, arm: &Arm, u: &Inputs, y: &[f64; N], j: &mut SMat
         // chambers: mirrors cylinder::pressure_rate (no change below the floor while emptying)
         let c = &p.cylinders[i];
         let sh = &p.cylinder;
-        let dd = arm.mounts[i].dxp_dq(y[Q[i]]);
-        let xp = arm.mounts[i].extension(y[Q[i]]);
-        let vel = dd * y[QD[i]];
+        let (dd, xp, vel) = (kin.dxp_dq[i], kin.xp[i], kin.v[i]);
         let (va, vb) = c.chamber_volumes(xp);
         // the chambers' volumes follow the rod inside the stroke only (clamped outside)
         let dvol = if xp > 0.0 && xp < c.stroke() { dd } else { 0.0 };
@@ -381,7 +382,7 @@ pub fn stiff_block(p: &Params, arm: &Arm, u: &Inputs, y: &[f64; N], j: &mut SMat
     // arm: q'' = M(q)^-1 (tau - C(q, q') - G(q) + loads), mirrors Arm::accelerations. Kept:
     // the rods' forces (pressures, friction, end stops) and the Coriolis terms; left out,
     // slow beside them: how M, G, the loads and the mounts' lever arms turn with q.
-    let mm = arm.body.mass_matrix([y[Q[0]], y[Q[1]]]);
+    let mm = arm.body.mass_matrix_at(&pose);
     let det = mm[0][0] * mm[1][1] - mm[0][1] * mm[1][0];
     let minv = [
         [mm[1][1] / det, -mm[0][1] / det],
@@ -389,7 +390,7 @@ pub fn stiff_block(p: &Params, arm: &Arm, u: &Inputs, y: &[f64; N], j: &mut SMat
     ];
     // dC/dq' of ArmParams::coriolis: C = (-s (q2'^2 + 2 q1' q2'), s q1'^2)
     let b = &arm.body;
-    let sc = b.l1 * (b.m2 * b.c2 + b.m3 * b.l2) * y[Q[1]].sin();
+    let sc = b.l1 * (b.m2 * b.c2 + b.m3 * b.l2) * pose.joint[1].sin;
     let (qd0, qd1) = (y[QD[0]], y[QD[1]]);
     let dc = [
         [-2.0 * sc * qd1, -2.0 * sc * (qd1 + qd0)],

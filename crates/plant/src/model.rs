@@ -9,6 +9,7 @@ use crate::integrator::{Integrator, Method, Tolerance};
 use crate::jacobian::{Factors, JacobianMemo, StiffSolver};
 use crate::params::Params;
 use crate::valve::{project_spool, spool_derivatives, valve_flows, LandParams};
+use arm_model::Pose;
 use serde::{Deserialize, Serialize};
 
 /// State vector layout: spools (x, x'), chamber pressures, supply pressure, motor speed and
@@ -108,6 +109,10 @@ pub struct Plant {
     /// Its factorisation (derived from it: not serialized).
     #[serde(skip)]
     factors: Factors,
+    /// The arm's constants ([`Arm::new`]) as last built, for the parameters they hold
+    /// (derived: not serialized; [`Self::arm_now`] builds them again when those differ).
+    #[serde(skip)]
+    arm_memo: Option<Arm>,
     pub out: Outputs,
     /// Tolerance the master asked for in setupExperiment, if any.
     master_tolerance: Option<f64>,
@@ -130,7 +135,8 @@ pub fn evaluate(p: &Params, arm: &Arm, u: &Inputs, y: &[f64; N], dy: &mut [f64; 
     let ps = y[PS].max(floor);
     let q = [y[Q[0]], y[Q[1]]];
     let qd = [y[QD[0]], y[QD[1]]];
-    let kin = arm.kinematics(q, qd);
+    let pose = Pose::new(q);
+    let kin = arm.kinematics(&pose, qd);
 
     let mut o = Outputs::default();
     let mut pw = EnergyTerms::default();
@@ -205,8 +211,8 @@ pub fn evaluate(p: &Params, arm: &Arm, u: &Inputs, y: &[f64; N], dy: &mut [f64; 
     dy[INTEG] = m.di;
 
     // arm
-    let load = arm.load_torques(q, &u.loads);
-    let qdd = arm.accelerations(q, qd, &kin, f_rod, load);
+    let load = arm.load_torques(&pose, &u.loads);
+    let qdd = arm.accelerations(&pose, qd, &kin, f_rod, load);
     pw.external = load[0] * qd[0] + load[1] * qd[1];
     dy[Q[0]] = qd[0];
     dy[Q[1]] = qd[1];
@@ -381,6 +387,7 @@ impl Plant {
             solver: Integrator::default(),
             jacobian: JacobianMemo::default(),
             factors: Factors::default(),
+            arm_memo: None,
             out: Outputs::default(),
             master_tolerance: None,
             supply_energy_start: 0.0,
@@ -392,9 +399,22 @@ impl Plant {
     /// The arm as configured.
     pub fn arm(&self) -> Arm {
         let p = &self.params;
-        Arm {
-            body: p.arm,
-            mounts: [p.cylinders[0].mount, p.cylinders[1].mount],
+        Arm::new(p.arm, [p.cylinders[0].mount, p.cylinders[1].mount])
+    }
+
+    /// [`Self::arm`], kept between steps: building it takes three `sin_cos`, comparing the
+    /// parameters it was built from a few dozen instructions (a parameter may be set
+    /// between any two steps).
+    fn arm_now(&mut self) -> Arm {
+        let p = &self.params;
+        let mounts = [p.cylinders[0].mount, p.cylinders[1].mount];
+        match self.arm_memo {
+            Some(a) if a.body == p.arm && a.mounts == mounts => a,
+            _ => {
+                let a = self.arm();
+                self.arm_memo = Some(a);
+                a
+            }
         }
     }
 
@@ -459,12 +479,12 @@ impl Plant {
     pub fn update_outputs(&mut self) {
         let mut dy = [0.0; N];
         let u = self.inputs.clamped(&self.params);
-        let arm = self.arm();
+        let arm = self.arm_now();
         self.out = evaluate(&self.params, &arm, &u, &self.y, &mut dy);
         // Outputs only, so not in the derivative function.
-        let (q, qd) = (self.out.angle, self.out.angular_velocity);
-        self.out.hand_position = arm.body.hand_position(q);
-        self.out.hand_velocity = arm.body.hand_velocity(q, qd);
+        let (pose, qd) = (Pose::new(self.out.angle), self.out.angular_velocity);
+        self.out.hand_position = arm.body.hand_position_at(&pose);
+        self.out.hand_velocity = arm.body.hand_velocity_at(&pose, qd);
     }
 
     /// The state derivative at the current state and inputs.
@@ -530,7 +550,7 @@ impl Plant {
             ));
         }
         let p = self.params;
-        let arm = self.arm();
+        let arm = self.arm_now();
         let u = self.inputs.clamped(&p);
         let tol = Tolerance {
             rtol: self.rtol(),

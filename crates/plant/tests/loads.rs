@@ -105,7 +105,7 @@ fn a_hand_force_changes_the_cylinder_forces_by_the_lever_arm_image_of_jt_f() {
         let q = m.out.angle;
         let g = a.body.gravity(q);
         let jtf = a.body.hand_force_torques(q, hand);
-        let k = a.kinematics(q, [0.0; 2]);
+        let k = a.kinematics(&arm_model::Pose::new(q), [0.0; 2]);
         for i in 0..2 {
             assert!(m.out.angular_velocity[i].abs() < 1e-7, "{label}: at rest");
             let expected = (g[i] - jtf[i]) / k.dxp_dq[i];
