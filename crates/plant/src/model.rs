@@ -127,16 +127,28 @@ pub struct Plant {
 /// at this state (used after each step; the integrator ignores them).
 #[inline]
 pub fn evaluate(p: &Params, arm: &Arm, u: &Inputs, y: &[f64; N], dy: &mut [f64; N]) -> Outputs {
+    evaluate_at(p, arm, u, y, &Pose::new([y[idx::Q[0]], y[idx::Q[1]]]), dy)
+}
+
+/// [`evaluate`] with the pose of `y`'s joint angles given (the caller's, to reuse).
+#[inline]
+fn evaluate_at(
+    p: &Params,
+    arm: &Arm,
+    u: &Inputs,
+    y: &[f64; N],
+    pose: &Pose,
+    dy: &mut [f64; N],
+) -> Outputs {
     use idx::*;
     let floor = p.pressure_floor;
     let pr = p.return_pressure;
     let bulk = p.bulk_modulus;
     let shared = &p.cylinder;
     let ps = y[PS].max(floor);
-    let q = [y[Q[0]], y[Q[1]]];
+    let q = pose.q;
     let qd = [y[QD[0]], y[QD[1]]];
-    let pose = Pose::new(q);
-    let kin = arm.kinematics(&pose, qd);
+    let kin = arm.kinematics(pose, qd);
 
     let mut o = Outputs::default();
     let mut pw = EnergyTerms::default();
@@ -211,8 +223,8 @@ pub fn evaluate(p: &Params, arm: &Arm, u: &Inputs, y: &[f64; N], dy: &mut [f64; 
     dy[INTEG] = m.di;
 
     // arm
-    let load = arm.load_torques(&pose, &u.loads);
-    let qdd = arm.accelerations(&pose, qd, &kin, f_rod, load);
+    let load = arm.load_torques(pose, &u.loads);
+    let qdd = arm.accelerations(pose, qd, &kin, f_rod, load);
     pw.external = load[0] * qd[0] + load[1] * qd[1];
     dy[Q[0]] = qd[0];
     dy[Q[1]] = qd[1];
@@ -298,7 +310,9 @@ impl Plant {
 /// Puts a state back into its physical range; true if anything changed.
 fn project(p: &Params, y: &mut [f64; N]) -> bool {
     use idx::*;
-    let before = *y;
+    // Only the states up to the arm's can change: compare those, not the whole vector
+    // (a NaN counts as changed, as in `!=` of the vectors).
+    let before: [f64; Q[0]] = std::array::from_fn(|k| y[k]);
     for i in 0..2 {
         let (mut x, mut v) = (y[X[i]], y[XD[i]]);
         project_spool(&p.spool, &mut x, &mut v);
@@ -311,7 +325,7 @@ fn project(p: &Params, y: &mut [f64; N]) -> bool {
     y[W] = y[W].clamp(0.0, p.motor.speed_max);
     let t_max = p.motor.kt * p.motor.current_limit;
     y[INTEG] = y[INTEG].clamp(-t_max, t_max);
-    *y != before
+    before.iter().zip(y.iter()).any(|(b, a)| b != a)
 }
 
 /// Chamber pressures of cylinder `joint` that hold the rod force `f` at rest with spool `x`
@@ -480,9 +494,10 @@ impl Plant {
         let mut dy = [0.0; N];
         let u = self.inputs.clamped(&self.params);
         let arm = self.arm_now();
-        self.out = evaluate(&self.params, &arm, &u, &self.y, &mut dy);
+        let pose = Pose::new([self.y[idx::Q[0]], self.y[idx::Q[1]]]);
+        self.out = evaluate_at(&self.params, &arm, &u, &self.y, &pose, &mut dy);
         // Outputs only, so not in the derivative function.
-        let (pose, qd) = (Pose::new(self.out.angle), self.out.angular_velocity);
+        let qd = self.out.angular_velocity;
         self.out.hand_position = arm.body.hand_position_at(&pose);
         self.out.hand_velocity = arm.body.hand_velocity_at(&pose, qd);
     }

@@ -164,7 +164,6 @@ impl Integrator {
         let budget = trial_budget(span);
         let mut u = [[0.0; N]; 4];
         let mut f0 = [0.0; N];
-        let mut fs = [0.0; N];
         let mut ys = [0.0; N];
         let mut y_new = [0.0; N];
         let mut e = [0.0; N];
@@ -203,28 +202,31 @@ impl Integrator {
             let (invertible, fresh) = w.factor(d);
             let singular = !invertible;
             self.stats.factorizations += fresh as u64;
+            // each stage built, evaluated and solved in place in its u
             for s in 0..4 {
+                let (prev, rest) = u.split_at_mut(s);
+                let us = &mut rest[0];
                 if s == 0 {
-                    fs = f0;
+                    *us = f0;
                 } else {
                     for i in 0..N {
                         let mut v = y[i];
-                        for (k, uk) in u.iter().enumerate().take(s) {
+                        for (k, uk) in prev.iter().enumerate() {
                             v += A[s][k] * uk[i];
                         }
                         ys[i] = v;
                     }
-                    f(&ys, &mut fs);
+                    f(&ys, us);
+                    let c: [f64; 3] = std::array::from_fn(|k| C[s][k] / hs);
                     for i in 0..N {
-                        let mut v = fs[i];
-                        for (k, uk) in u.iter().enumerate().take(s) {
-                            v += C[s][k] / hs * uk[i];
+                        let mut v = us[i];
+                        for (k, uk) in prev.iter().enumerate() {
+                            v += c[k] * uk[i];
                         }
-                        fs[i] = v;
+                        us[i] = v;
                     }
                 }
-                w.solve(d, &mut fs);
-                u[s] = fs;
+                w.solve(d, us);
             }
             self.stats.evaluations += 3;
             for i in 0..N {
