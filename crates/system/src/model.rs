@@ -9,8 +9,10 @@
 //! (zero-order hold). Neither step reads the other's state, so their order is free: the plant
 //! goes first, so that a step ending between instants leaves the controller at its instant
 //! (the harness steps the controller first; the results are the same). The models' own calls are the ones the export layer makes for the pair
-//! (`calculate_values` after inputs are set, the layer's clock as each model's time), so at
-//! a communication step of `Ts` every output equals the pair's under the harness bit for bit.
+//! (the controller's `calculate_values` after its inputs are set, the layer's clock as each
+//! model's time; the plant's outputs computed at its step's end, where the layer computes
+//! them at the next get, from the same state and inputs), so at a communication step of `Ts`
+//! every output equals the pair's under the harness bit for bit.
 //!
 //! **What the system's outputs are at a communication point**: the controller's outputs at
 //! the last instant (computed from the inputs set there; held in between), and the plant's
@@ -51,12 +53,13 @@ use plant::Plant;
 use serde::{Deserialize, Serialize};
 use std::sync::OnceLock;
 
-/// Whether a part's parameters or inputs were set since its `calculate_values` last ran (the
-/// export layer's `dirty` for each model of the pair).
+/// Whether the controller's parameters or inputs were set since its `calculate_values` last
+/// ran (the export layer's `dirty`). The plant needs no such flag: its step reads only its
+/// state and inputs (`Plant::STEP_DEFERS_VALUES`), and its outputs are brought up to date at
+/// the step's end (`Plant::do_step`).
 #[derive(Clone, Copy, Debug, Default, Serialize, Deserialize)]
 pub struct Dirty {
     pub controller: bool,
-    pub plant: bool,
 }
 
 /// The whole arm: the two models and the inner loop's position. The whole value is the FMU
@@ -141,7 +144,6 @@ impl ArmSystem {
         for &(j, set) in &w.inputs_to_plant {
             set(&mut self.plant, self.inputs.at(j, t));
         }
-        self.dirty.plant = true;
     }
 
     /// The plant over `h` from the present point, its outputs at the end up to date
@@ -150,7 +152,6 @@ impl ArmSystem {
     /// calculate_values before it.
     fn plant_step(&mut self, t: f64, h: f64) -> Result<(), String> {
         self.plant.do_step(t, h).map_err(in_system_names::<Plt>)?;
-        self.dirty.plant = false;
         self.warnings |= self.plant.step_warnings(h);
         Ok(())
     }
@@ -215,10 +216,7 @@ impl CoSimModel for ArmSystem {
             plant: Plant::new(),
             inputs,
             supply_from_prediction: true,
-            dirty: Dirty {
-                controller: true,
-                plant: true,
-            },
+            dirty: Dirty { controller: true },
             k: 0,
             now: 0.0,
             initialised: false,

@@ -26,8 +26,8 @@ pub trait Part: 'static {
     const PREFIX: &'static str;
     fn of(s: &ArmSystem) -> &Self::M;
     fn of_mut(s: &mut ArmSystem) -> &mut Self::M;
-    /// A parameter of this part was set: its `calculate_values` runs before its next step,
-    /// as the export layer would run it.
+    /// A parameter of this part was set: its `calculate_values` runs before its next step
+    /// if its step needs it, as the export layer would run it.
     fn touch(s: &mut ArmSystem);
 }
 
@@ -57,9 +57,8 @@ impl Part for Plt {
     fn of_mut(s: &mut ArmSystem) -> &mut Plant {
         &mut s.plant
     }
-    fn touch(s: &mut ArmSystem) {
-        s.dirty.plant = true;
-    }
+    /// Nothing to do: the plant's step needs nothing calculated before it.
+    fn touch(_: &mut ArmSystem) {}
 }
 
 fn inner<P: Part>(i: usize) -> &'static Variable<P::M> {
