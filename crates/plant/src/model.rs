@@ -564,29 +564,31 @@ impl Plant {
                 "communication step must be positive and finite, got {h}"
             ));
         }
-        let p = self.params;
         let arm = self.arm_now();
-        let u = self.inputs.clamped(&p);
+        let rtol = self.rtol();
+        // the parameters borrowed beside the state, not copied (a kilobyte per step)
+        let p = &self.params;
+        let u = self.inputs.clamped(p);
         let tol = Tolerance {
-            rtol: self.rtol(),
+            rtol,
             nominal: &NOMINAL,
             h_max: p.max_step,
             h_min: H_MIN,
         };
         let f = |y: &[f64; N], dy: &mut [f64; N]| {
-            evaluate(&p, &arm, &u, y, dy);
+            evaluate(p, &arm, &u, y, dy);
         };
         match p.method {
             Method::Dopri5 => self
                 .solver
-                .dopri5(&mut self.y, h, &tol, f, |y| project(&p, y))?,
+                .dopri5(&mut self.y, h, &tol, f, |y| project(p, y))?,
             Method::Rosenbrock => self.solver.rosenbrock(
                 &mut self.y,
                 h,
                 &tol,
                 f,
-                &mut StiffSolver::new(&p, &arm, &u, &mut self.jacobian, &mut self.factors),
-                |y| project(&p, y),
+                &mut StiffSolver::new(p, &arm, &u, &mut self.jacobian, &mut self.factors),
+                |y| project(p, y),
             )?,
         }
         Ok(())
