@@ -30,8 +30,13 @@ pub mod idx {
 pub const N: usize = idx::E + N_ENERGY;
 
 /// Magnitudes for the error control (atol = rtol * nominal); 0 = quadrature, not controlled.
+/// The spool speed's is its position's times the spool's natural frequency (about 940 rad/s,
+/// arm-parameters.md 1.5): a speed error of rtol * 1e3 /s moves the spool by about rtol
+/// within 1/omega. At 100 /s the spool speeds set ROS34PW2's steps under VPVC (2.5 trial steps
+/// per 1 ms where the angles needed one; the campaign's trajectories stay within the accuracy
+/// limits either way, README *Speed*).
 const NOMINAL: [f64; N] = [
-    1.0, 100.0, 1.0, 100.0, // spools: position (1), speed (1/s)
+    1.0, 1e3, 1.0, 1e3, // spools: position (1), speed (1/s)
     1e6, 1e6, 1e6, 1e6, // chambers, Pa (10 bar)
     1e6, // supply
     100.0, 1.0, // motor speed (rad/s), integrator (N m)

@@ -266,12 +266,14 @@ fn the_arm_balance_closes_with_the_external_work() {
     // Rosenbrock method (the default) treats the end stops (5e7 N/m) implicitly, so they are
     // stable, but never steps below 1/16 ms (its work bound): across an impact's kink its
     // steps sit at that floor, accepted above their error estimate, and the balance closes
-    // to about 7.5e-6 of the work involved whatever the tolerance; DP5 shrinks its step
-    // instead.
+    // to 0.8-2.5e-5 of the work involved whatever the tolerance (DP5 shrinks its step
+    // instead). Where in the impact the floor steps fall sets the figure: with the spool
+    // speed's error nominal at 100, 300, 1e3, 3e3 and 1e4 /s it was 3.6, 5.4, 11.7, 3.9 and
+    // 3.8 mJ of 464 J at rtol 1e-6, and 3.6 mJ at 1e-9 (every step at the floor).
     for (method, tol, bound) in [
         (Method::Dopri5, 1e-6, 1e-6),
         (Method::Dopri5, 1e-9, 1e-6),
-        (Method::Rosenbrock, 1e-6, 1e-5),
+        (Method::Rosenbrock, 1e-6, 3e-5),
         (Method::Rosenbrock, 1e-9, 1e-5),
     ] {
         let mut p = Params {
