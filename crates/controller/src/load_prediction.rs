@@ -25,15 +25,98 @@ pub fn cylinder_forces(
     dxp_dq: [f64; 2],
     f: [f64; 2],
 ) -> [f64; 2] {
-    let tau = arm.inverse_dynamics(q, qd, qdd);
-    let jtf = arm.hand_force_torques(q, f);
+    let (tau, jtf) = torques(arm, q, qd, qdd, f);
     std::array::from_fn(|i| (tau[i] - jtf[i]) / dxp_dq[i] + kf * (dxp_dq[i] * qd[i]))
+}
+
+/// `(M qdd + C + G, J^T f)`: arm-model's [`ArmParams::inverse_dynamics`] and
+/// [`ArmParams::hand_force_torques`] with each sine and cosine taken once. Apart, the two
+/// take `sin q1` and `sin(q1 + q2)` twice (each is a libm call, about 90 instructions, and a
+/// fifth of the controller's evaluation went to its 12 such calls). The same expressions in
+/// the same order, so bit for bit theirs (`tests::torques_are_arm_models_bit_for_bit`).
+fn torques(
+    arm: &ArmParams,
+    q: [f64; 2],
+    qd: [f64; 2],
+    qdd: [f64; 2],
+    f: [f64; 2],
+) -> ([f64; 2], [f64; 2]) {
+    let ArmParams {
+        m1,
+        i1,
+        c1,
+        eps_m1,
+        l1,
+        m2,
+        i2,
+        c2,
+        l2,
+        m3,
+        i3,
+        g,
+    } = *arm;
+    let s = q[0] + q[1];
+    let (sin1, cos1) = q[0].sin_cos();
+    let (sin2, cos2) = q[1].sin_cos();
+    let (sin12, cos12) = s.sin_cos();
+    // mass_matrix
+    let moment = m2 * c2 + m3 * l2;
+    let j2 = i2 + i3 + m2 * c2 * c2 + m3 * l2 * l2;
+    let h = l1 * moment * cos2;
+    let m11 = i1 + m1 * c1 * c1 + (m2 + m3) * l1 * l1 + j2 + 2.0 * h;
+    let m12 = j2 + h;
+    // coriolis
+    let sc = l1 * moment * sin2;
+    let c = [
+        -sc * (qd[1] * qd[1] + 2.0 * qd[0] * qd[1]),
+        sc * qd[0] * qd[0],
+    ];
+    // gravity
+    let g2 = g * moment * sin12;
+    let g1 = g * (m1 * c1 * (q[0] + eps_m1).sin() + (m2 + m3) * l1 * sin1) + g2;
+    let tau = [
+        m11 * qdd[0] + m12 * qdd[1] + c[0] + g1,
+        m12 * qdd[0] + j2 * qdd[1] + c[1] + g2,
+    ];
+    // hand_jacobian, then J^T f
+    let (jc, js) = (l2 * cos12, l2 * sin12);
+    let j = [[l1 * cos1 + jc, jc], [l1 * sin1 + js, js]];
+    let jtf = [
+        j[0][0] * f[0] + j[1][0] * f[1],
+        j[0][1] * f[0] + j[1][1] * f[1],
+    ];
+    (tau, jtf)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::kinematics::JointKinematics;
+
+    use proptest::prelude::*;
+
+    proptest! {
+        /// The shared-trigonometry torques are arm-model's, to the bit, for any arm and motion.
+        #[test]
+        fn torques_are_arm_models_bit_for_bit(
+            p in proptest::array::uniform12(0.0..3.0f64),
+            q in proptest::array::uniform2(-4.0..4.0f64),
+            qd in proptest::array::uniform2(-20.0..20.0f64),
+            qdd in proptest::array::uniform2(-500.0..500.0f64),
+            f in proptest::array::uniform2(-1e3..1e3f64),
+        ) {
+            let arm = ArmParams {
+                m1: p[0], i1: p[1], c1: p[2], eps_m1: p[3] - 1.5, l1: p[4], m2: p[5],
+                i2: p[6], c2: p[7], l2: p[8], m3: p[9], i3: p[10], g: p[11] * 4.0,
+            };
+            let (tau, jtf) = torques(&arm, q, qd, qdd, f);
+            let (want_tau, want_jtf) = (arm.inverse_dynamics(q, qd, qdd), arm.hand_force_torques(q, f));
+            for i in 0..2 {
+                prop_assert_eq!(tau[i].to_bits(), want_tau[i].to_bits());
+                prop_assert_eq!(jtf[i].to_bits(), want_jtf[i].to_bits());
+            }
+        }
+    }
 
     #[test]
     fn static_forces_hold_gravity() {

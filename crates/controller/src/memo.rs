@@ -21,32 +21,52 @@ use std::cell::Cell;
 use std::fmt;
 
 /// The last key (`N` bit patterns) and the value computed from it.
+///
+/// Key and value sit in separate cells and the key is compared in place, element by
+/// element: through the FMI layer most look-ups miss (pending.rs), and a miss is then decided
+/// by the first element (a filter state or an angle, new every sample) without copying the
+/// entry out and back (a `Cell<Option<(key, value)>>` copied 130-210 bytes twice per call:
+/// about 0.7 k instructions per evaluation, a quarter of it).
 #[derive(Clone)]
-pub struct Memo<const N: usize, V: Copy>(Cell<Option<([u64; N], V)>>);
+pub struct Memo<const N: usize, V: Copy> {
+    key: Cell<[u64; N]>,
+    value: Cell<Option<V>>,
+}
 
 impl<const N: usize, V: Copy> Memo<N, V> {
     /// `f()` for the arguments `key`, computed only if the last call had other bits.
+    #[inline]
     pub fn get(&self, key: [f64; N], f: impl FnOnce() -> V) -> V {
         let bits = key.map(f64::to_bits);
-        match self.0.get() {
-            Some((k, v)) if k == bits => v,
-            _ => {
-                let v = f();
-                self.0.set(Some((bits, v)));
-                v
+        let cells: &Cell<[u64]> = &self.key;
+        let same = cells
+            .as_slice_of_cells()
+            .iter()
+            .zip(&bits)
+            .all(|(c, &b)| c.get() == b);
+        if same {
+            if let Some(v) = self.value.get() {
+                return v;
             }
         }
+        let v = f();
+        self.key.set(bits);
+        self.value.set(Some(v));
+        v
     }
 
     /// Forgets the entry (when something outside the key changes, e.g. the kinematics).
     pub fn clear(&self) {
-        self.0.set(None);
+        self.value.set(None);
     }
 }
 
 impl<const N: usize, V: Copy> Default for Memo<N, V> {
     fn default() -> Self {
-        Memo(Cell::new(None))
+        Memo {
+            key: Cell::new([0; N]),
+            value: Cell::new(None),
+        }
     }
 }
 
