@@ -3,22 +3,28 @@
 //! doStep and of the master, and the doStep wall-time distribution.
 //!
 //! The master's cost is the loop's wall time less the time inside the two doSteps, per
-//! communication step: its own work (wiring, signals, recording, the doStep clock) and the
-//! fmi2GetReal/fmi2SetReal calls with what the FMUs do inside them (the controller computes
-//! its commands in the fmi2GetReal after its inputs are set: direct feedthrough). It is
-//! measured twice: in the campaign as the paper runs it (every point recorded, which its
-//! metrics need) and in a second run of the campaign recording every 10th point (issue 12's
-//! definition), where the points between read only the outputs the other FMU takes; and a
-//! third time so recorded with every get/set call timed too, for the master's own part: the
-//! loop less the doSteps and less the time inside the get/set calls (an upper bound: the
-//! extra clock readings fall partly in it).
+//! communication step: its own work (wiring, signals, recording, the doStep clock: N + 1
+//! readings per step, which the doStep distribution needs) and the fmi2GetReal/fmi2SetReal
+//! calls with what the FMUs do inside them (the controller computes its commands in the
+//! fmi2GetReal after its inputs are set: direct feedthrough). It is measured twice: in the
+//! campaign as the paper runs it (every point recorded, which its metrics need) and in a
+//! second run of the campaign recording every 10th point (issue 12's definition), where the
+//! points between read only the outputs the other FMU takes. Its own part, issue 12's
+//! "master's own work", comes from a third run so recorded with every get/set call timed:
+//! the loop less the doSteps and less the time inside the get/set calls, less the clock's
+//! share of it. Timing a call adds two clock readings to the loop; its interval holds the
+//! end of the first and the start of the second, about one reading, so the rest, one
+//! reading per call, falls in the master's part: [`clock_reading_s`] (measured before the
+//! run) times [`StepTiming::exchange_calls`] is taken off. What is left is the master's
+//! work as the second run does it, but for the cache effects of the extra readings.
 
-use crate::cosim::{Fmus, Percentiles};
+use crate::cosim::{Fmus, Percentiles, StepTiming};
 use crate::error::Result;
 use crate::fmu::ModelDescription;
 use crate::paper::{self, run_many_with, Campaign, CampaignOptions};
 use crate::report;
 use std::fmt::Write;
+use std::time::Instant;
 
 /// The plant's solvers compared: its `solver.method` value and the relative tolerance each
 /// is run at (for the plant's default method, its default tolerance).
@@ -83,26 +89,47 @@ pub struct BenchRow {
     pub master_us_per_step: f64,
     /// Every [`RECORD_EVERY`]-th point recorded.
     pub master_us_per_step_sparse: f64,
-    /// Of that, the master's own work: less the time inside the FMUs' get/set calls.
+    /// Of that, the master's own work: less the time inside the FMUs' get/set calls (and
+    /// the clock readings that timed them, module docs).
     pub master_own_us_per_step_sparse: f64,
+    /// One clock reading, ns ([`clock_reading_s`]).
+    pub clock_reading_ns: f64,
     pub plant: Percentiles,
     pub controller: Percentiles,
 }
 
+/// The time one clock reading (`Instant::now`) takes, s: the least over 20 batches of
+/// 10 000 back-to-back readings (the least: what is not the clock is another process).
+pub fn clock_reading_s() -> f64 {
+    const N: u32 = 10_000;
+    (0..20)
+        .map(|_| {
+            let t0 = Instant::now();
+            let mut last = t0;
+            for _ in 0..N {
+                last = std::hint::black_box(Instant::now());
+            }
+            last.duration_since(t0).as_secs_f64() / f64::from(N)
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
 /// The master's cost per communication step over a campaign, us: the loop less the
-/// doSteps, and less the get/set calls where they were timed.
-fn master_us(c: &Campaign) -> f64 {
+/// doSteps, and where the get/set calls were timed less them and less one clock reading
+/// (`clock_s`) per timed call (module docs).
+fn master_us(c: &Campaign, clock_s: f64) -> f64 {
     let steps: usize = c.runs.iter().map(|r| r.timing.steps).sum();
     let t: f64 = c
         .runs
         .iter()
         .map(|r| {
-            let t = &r.timing;
+            let t: &StepTiming = &r.timing;
             t.loop_s
                 - t.controller_do_step_s
                 - t.plant_do_step_s
                 - t.controller_exchange_s
                 - t.plant_exchange_s
+                - t.exchange_calls as f64 * clock_s
         })
         .sum();
     t / steps.max(1) as f64 * 1e6
@@ -128,6 +155,7 @@ pub fn run(fmus: &Fmus) -> Result<Vec<BenchRow>> {
             };
             let c = run_many_with(&scenarios, fmus, &opts(1, false))?;
             let sparse = run_many_with(&scenarios, fmus, &opts(RECORD_EVERY, false))?;
+            let clock_s = clock_reading_s();
             let timed = run_many_with(&scenarios, fmus, &opts(RECORD_EVERY, true))?;
             let s = report::summary(&c);
             let steps: usize = c.runs.iter().map(|r| r.timing.steps).sum();
@@ -139,9 +167,10 @@ pub fn run(fmus: &Fmus) -> Result<Vec<BenchRow>> {
                 real_time_factor: s.real_time_factor,
                 plant_us_per_step: per(|t| t.plant_do_step_s),
                 controller_us_per_step: per(|t| t.controller_do_step_s),
-                master_us_per_step: master_us(&c),
-                master_us_per_step_sparse: master_us(&sparse),
-                master_own_us_per_step_sparse: master_us(&timed),
+                master_us_per_step: master_us(&c, 0.0),
+                master_us_per_step_sparse: master_us(&sparse, 0.0),
+                master_own_us_per_step_sparse: master_us(&timed, clock_s),
+                clock_reading_ns: clock_s * 1e9,
                 plant: s.do_step_timing.plant,
                 controller: s.do_step_timing.controller,
             })

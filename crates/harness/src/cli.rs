@@ -407,8 +407,11 @@ pub fn main_with(cli: Cli) -> Result<()> {
             println!(
                 "master: the loop less the two doSteps (its own work, fmi2Get/SetReal and what the FMUs do in them, \
                  e.g. the controller's commands, computed in its fmi2GetReal after its inputs are set); \
-                 the paper's campaign records every point, the last column every {}th\n",
-                crate::bench::RECORD_EVERY
+                 the paper's campaign records every point, the last column every {}th; in brackets \
+                 the master's own work, less the time inside the get/set calls and one clock reading \
+                 ({:.0} ns) per timed call\n",
+                crate::bench::RECORD_EVERY,
+                rows.iter().map(|r| r.clock_reading_ns).fold(f64::INFINITY, f64::min)
             );
             print!("{}", crate::bench::table(&rows));
             Ok(())

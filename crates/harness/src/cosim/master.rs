@@ -81,6 +81,11 @@ impl CoSim {
         (s[CONTROLLER], s[PLANT])
     }
 
+    /// The get/set calls timed so far ([`System::exchange_calls`]).
+    pub fn exchange_calls(&self) -> usize {
+        self.sys.exchange_calls()
+    }
+
     /// Whether every value is current at this point ([`CoSim::set_record_every`]).
     pub fn recorded_point(&self) -> bool {
         self.sys.recorded_point()

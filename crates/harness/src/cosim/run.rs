@@ -65,6 +65,9 @@ pub struct StepTiming {
     /// [`RunOptions::time_exchange`]).
     pub controller_exchange_s: f64,
     pub plant_exchange_s: f64,
+    /// The get/set calls so timed: each added two clock readings to the loop, one of them
+    /// (the end of the first, the start of the second) inside the call's interval.
+    pub exchange_calls: usize,
     /// The distribution of one fmi2DoStep's wall time, per FMU.
     pub controller_do_step: Percentiles,
     pub plant_do_step: Percentiles,
@@ -242,6 +245,7 @@ trait Stream {
     fn set_time_exchange(&mut self, on: bool);
     /// (controller, plant) get/set wall time, s.
     fn exchange_seconds(&self) -> (f64, f64);
+    fn exchange_calls(&self) -> usize;
     fn recorded_point(&self) -> bool;
     fn channels(&self) -> Vec<Channel>;
     /// Every recorded value at the current point, in the order of `channels`.
@@ -274,6 +278,9 @@ impl Stream for CoSim {
     }
     fn exchange_seconds(&self) -> (f64, f64) {
         CoSim::exchange_seconds(self)
+    }
+    fn exchange_calls(&self) -> usize {
+        CoSim::exchange_calls(self)
     }
     fn recorded_point(&self) -> bool {
         CoSim::recorded_point(self)
@@ -316,6 +323,9 @@ impl Stream for System {
     }
     fn exchange_seconds(&self) -> (f64, f64) {
         (System::exchange_seconds(self).iter().sum(), 0.0)
+    }
+    fn exchange_calls(&self) -> usize {
+        System::exchange_calls(self)
     }
     fn recorded_point(&self) -> bool {
         System::recorded_point(self)
@@ -388,6 +398,7 @@ fn record(scenario: &Scenario, cs: &mut impl Stream, opts: &RunOptions) -> Resul
         plant_do_step_s,
         controller_exchange_s,
         plant_exchange_s,
+        exchange_calls: cs.exchange_calls(),
         controller_do_step,
         plant_do_step,
     };

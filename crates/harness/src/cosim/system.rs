@@ -145,17 +145,20 @@ pub struct System {
     /// Time the get/set calls too ([`System::set_time_exchange`]): per component, s.
     time_exchange: bool,
     exchange_s: Vec<f64>,
+    /// The get/set calls so timed (each added two clock readings to the loop).
+    exchange_calls: usize,
 }
 
-/// Runs `f`, adding its wall time to `acc` when `on`.
+/// Runs `f`, adding its wall time to `acc` and one to `calls` when `on`.
 #[inline]
-fn timed<R>(on: bool, acc: &mut f64, f: impl FnOnce() -> R) -> R {
+fn timed<R>(on: bool, acc: &mut f64, calls: &mut usize, f: impl FnOnce() -> R) -> R {
     if !on {
         return f();
     }
     let t0 = Instant::now();
     let r = f();
     *acc += t0.elapsed().as_secs_f64();
+    *calls += 1;
     r
 }
 
@@ -379,6 +382,7 @@ impl System {
             record_every: 1,
             time_exchange: false,
             exchange_s: vec![0.0; count],
+            exchange_calls: 0,
             sides,
         };
         if setup.signal_derivatives {
@@ -520,9 +524,12 @@ impl System {
                 self.sides[c].in_vals[i] = x;
             }
             let side = &mut self.sides[c];
-            timed(self.time_exchange, &mut self.exchange_s[c], || {
-                side.write_inputs()
-            })?;
+            timed(
+                self.time_exchange,
+                &mut self.exchange_s[c],
+                &mut self.exchange_calls,
+                || side.write_inputs(),
+            )?;
             if !self.deriv_vrs[c].is_empty() {
                 for (d, &j) in self.deriv_now[c].iter_mut().zip(&self.deriv_signals[c]) {
                     *d = self.signals[j].rate(t);
@@ -533,9 +540,12 @@ impl System {
                     &self.deriv_orders[c],
                     &self.deriv_now[c],
                 );
-                timed(self.time_exchange, &mut self.exchange_s[c], || {
-                    side.inst.set_real_input_derivatives(vrs, orders, now)
-                })?;
+                timed(
+                    self.time_exchange,
+                    &mut self.exchange_s[c],
+                    &mut self.exchange_calls,
+                    || side.inst.set_real_input_derivatives(vrs, orders, now),
+                )?;
             }
             if self.order.reread[c] {
                 self.read_side(c, full)?;
@@ -548,13 +558,18 @@ impl System {
     /// those another component takes.
     fn read_side(&mut self, c: usize, full: bool) -> Result<()> {
         let side = &mut self.sides[c];
-        timed(self.time_exchange, &mut self.exchange_s[c], || {
-            if full {
-                side.read_outputs()
-            } else {
-                side.read_linked()
-            }
-        })
+        timed(
+            self.time_exchange,
+            &mut self.exchange_s[c],
+            &mut self.exchange_calls,
+            || {
+                if full {
+                    side.read_outputs()
+                } else {
+                    side.read_linked()
+                }
+            },
+        )
     }
 
     /// One communication step: fmi2DoStep on each component in order, the outputs read at

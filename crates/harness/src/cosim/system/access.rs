@@ -28,6 +28,11 @@ impl System {
         &self.exchange_s
     }
 
+    /// The get/set calls timed so far (0 unless [`System::set_time_exchange`]).
+    pub fn exchange_calls(&self) -> usize {
+        self.exchange_calls
+    }
+
     /// Whether the current point is recorded (every `record_every`-th, and the last): its
     /// values are all current.
     pub fn recorded_point(&self) -> bool {
