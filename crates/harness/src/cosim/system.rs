@@ -142,11 +142,39 @@ pub struct System {
     /// Points recorded: every `record_every`-th and the last; at the others only the
     /// outputs something reads are read ([`System::set_record_every`]).
     record_every: usize,
+    /// `k % record_every`, kept by counting (the loop asks at every point; a division
+    /// each time costs more than the question).
+    record_phase: usize,
+    /// Per component, `feeds` split by kind: the exchange copies without a match per input.
+    gather: Vec<Gather>,
     /// Time the get/set calls too ([`System::set_time_exchange`]): per component, s.
     time_exchange: bool,
     exchange_s: Vec<f64>,
     /// The get/set calls so timed (each added two clock readings to the loop).
     exchange_calls: usize,
+}
+
+/// A component's inputs by the kind of their source: (input, component, output),
+/// (input, signal), (input, port).
+#[derive(Debug, Clone, Default)]
+struct Gather {
+    outputs: Vec<(usize, usize, usize)>,
+    signals: Vec<(usize, usize)>,
+    ports: Vec<(usize, usize)>,
+}
+
+impl Gather {
+    fn of(feeds: &[(usize, Source)]) -> Gather {
+        let mut g = Gather::default();
+        for &(i, src) in feeds {
+            match src {
+                Source::Output(d, o) => g.outputs.push((i, d, o)),
+                Source::Signal(j) => g.signals.push((i, j)),
+                Source::Port(p) => g.ports.push((i, p)),
+            }
+        }
+        g
+    }
 }
 
 /// Runs `f`, adding its wall time to `acc` and one to `calls` when `on`.
@@ -338,6 +366,7 @@ impl System {
         }
         let mut sys = System {
             order,
+            gather: feeds.iter().map(|f| Gather::of(f)).collect(),
             feeds,
             signals: setup.signals.iter().map(|s| s.value.clone()).collect(),
             signal_now: vec![0.0; setup.signals.len()],
@@ -380,6 +409,7 @@ impl System {
             do_step_times: vec![Histogram::default(); count],
             stamps: vec![Instant::now(); count + 1],
             record_every: 1,
+            record_phase: 0,
             time_exchange: false,
             exchange_s: vec![0.0; count],
             exchange_calls: 0,
@@ -515,13 +545,17 @@ impl System {
         let full = self.recorded_point();
         for k in 0..self.order.step.len() {
             let c = self.order.step[k];
-            for &(i, src) in &self.feeds[c] {
-                let x = match src {
-                    Source::Output(d, o) => self.sides[d].real_out[o],
-                    Source::Signal(j) => self.signal_now[j],
-                    Source::Port(p) => self.port_now[p],
-                };
+            let g = &self.gather[c];
+            for &(i, d, o) in &g.outputs {
+                let x = self.sides[d].real_out[o];
                 self.sides[c].in_vals[i] = x;
+            }
+            let in_vals = &mut self.sides[c].in_vals;
+            for &(i, j) in &g.signals {
+                in_vals[i] = self.signal_now[j];
+            }
+            for &(i, p) in &g.ports {
+                in_vals[i] = self.port_now[p];
             }
             let side = &mut self.sides[c];
             timed(
@@ -595,6 +629,10 @@ impl System {
             self.do_step_times[c].add(dt);
         }
         self.k += 1;
+        self.record_phase += 1;
+        if self.record_phase == self.record_every {
+            self.record_phase = 0;
+        }
         let full = self.recorded_point();
         for k in 0..self.order.step.len() {
             let c = self.order.step[k];

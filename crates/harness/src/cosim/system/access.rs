@@ -14,6 +14,7 @@ impl System {
     /// per component), and the other outputs ([`System::values`]) keep their last values.
     pub fn set_record_every(&mut self, n: usize) {
         self.record_every = n.max(1);
+        self.record_phase = self.k % self.record_every;
     }
 
     /// Time every get/set call too ([`System::exchange_seconds`]): a clock reading before
@@ -36,7 +37,7 @@ impl System {
     /// Whether the current point is recorded (every `record_every`-th, and the last): its
     /// values are all current.
     pub fn recorded_point(&self) -> bool {
-        self.k.is_multiple_of(self.record_every) || self.k == self.n
+        self.record_phase == 0 || self.k == self.n
     }
 
     pub fn steps_done(&self) -> usize {
