@@ -18,13 +18,12 @@
 //! run) times [`StepTiming::exchange_calls`] is taken off. What is left is the master's
 //! work as the second run does it, but for the cache effects of the extra readings.
 
-use crate::cosim::{Fmus, Percentiles, StepTiming};
+use crate::cosim::{clock, Fmus, Percentiles, StepTiming};
 use crate::error::Result;
 use crate::fmu::ModelDescription;
 use crate::paper::{self, run_many_with, Campaign, CampaignOptions};
 use crate::report;
 use std::fmt::Write;
-use std::time::Instant;
 
 /// The plant's solvers compared: its `solver.method` value and the relative tolerance each
 /// is run at (for the plant's default method, its default tolerance).
@@ -98,18 +97,19 @@ pub struct BenchRow {
     pub controller: Percentiles,
 }
 
-/// The time one clock reading (`Instant::now`) takes, s: the least over 20 batches of
-/// 10 000 back-to-back readings (the least: what is not the clock is another process).
+/// The time one clock reading of the loop ([`clock::now_ns`]) takes, s: the least over 20
+/// batches of 10 000 back-to-back readings (the least: what is not the clock is another
+/// process).
 pub fn clock_reading_s() -> f64 {
     const N: u32 = 10_000;
     (0..20)
         .map(|_| {
-            let t0 = Instant::now();
+            let t0 = clock::now_ns();
             let mut last = t0;
             for _ in 0..N {
-                last = std::hint::black_box(Instant::now());
+                last = std::hint::black_box(clock::now_ns());
             }
-            last.duration_since(t0).as_secs_f64() / f64::from(N)
+            clock::seconds(t0, last) / f64::from(N)
         })
         .fold(f64::INFINITY, f64::min)
 }

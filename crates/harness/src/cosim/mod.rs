@@ -41,6 +41,7 @@
 //! structures (and the refusal of an algebraic loop), `side.rs` one instance's buffers,
 //! `pair.rs` the pair's [`Setup`] as a system, `master.rs` [`CoSim`], `run.rs` the recording run.
 
+pub mod clock;
 mod master;
 mod order;
 mod pair;

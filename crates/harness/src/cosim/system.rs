@@ -3,6 +3,7 @@
 //! [`System`] is the streaming loop over it. The controller + plant pair is a 2-component
 //! system ([`super::CoSim`]), an SSP another ([`crate::ssp`]).
 
+use super::clock;
 use super::order::{self, Order};
 use super::run::Histogram;
 use super::side::Side;
@@ -10,7 +11,6 @@ use super::{Law, Parameters, TimeFunction};
 use crate::error::{Error, Result};
 use crate::fmu::{Causality, Fmu};
 use std::sync::Arc;
-use std::time::Instant;
 
 // The accessors of the current point and of what the run measured.
 mod access;
@@ -138,7 +138,7 @@ pub struct System {
     /// Per component: the distribution of one fmi2DoStep's wall time.
     do_step_times: Vec<Histogram>,
     /// The clock before the first doStep of a step and after each (in stepping order).
-    stamps: Vec<Instant>,
+    stamps: Vec<u64>,
     /// Points recorded: every `record_every`-th and the last; at the others only the
     /// outputs something reads are read ([`System::set_record_every`]).
     record_every: usize,
@@ -183,9 +183,9 @@ fn timed<R>(on: bool, acc: &mut f64, calls: &mut usize, f: impl FnOnce() -> R) -
     if !on {
         return f();
     }
-    let t0 = Instant::now();
+    let t0 = clock::now_ns();
     let r = f();
-    *acc += t0.elapsed().as_secs_f64();
+    *acc += clock::seconds(t0, clock::now_ns());
     *calls += 1;
     r
 }
@@ -407,7 +407,7 @@ impl System {
             k: 0,
             do_step_s: vec![0.0; count],
             do_step_times: vec![Histogram::default(); count],
-            stamps: vec![Instant::now(); count + 1],
+            stamps: vec![0; count + 1],
             record_every: 1,
             record_phase: 0,
             time_exchange: false,
@@ -615,16 +615,14 @@ impl System {
         // second's (what lies between is a few instructions): N + 1 readings for N FMUs.
         // The bookkeeping waits until every doStep is done, so that none of it is timed.
         let count = self.order.step.len();
-        self.stamps[0] = Instant::now();
+        self.stamps[0] = clock::now_ns();
         for k in 0..count {
             self.sides[self.order.step[k]].inst.do_step(t, self.h)?;
-            self.stamps[k + 1] = Instant::now();
+            self.stamps[k + 1] = clock::now_ns();
         }
         for k in 0..count {
             let c = self.order.step[k];
-            let dt = self.stamps[k + 1]
-                .duration_since(self.stamps[k])
-                .as_secs_f64();
+            let dt = clock::seconds(self.stamps[k], self.stamps[k + 1]);
             self.do_step_s[c] += dt;
             self.do_step_times[c].add(dt);
         }
