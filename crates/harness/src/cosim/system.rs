@@ -3,6 +3,7 @@
 //! [`System`] is the streaming loop over it. The controller + plant pair is a 2-component
 //! system ([`super::CoSim`]), an SSP another ([`crate::ssp`]).
 
+use super::clock;
 use super::order::{self, Order};
 use super::run::Histogram;
 use super::side::Side;
@@ -10,7 +11,6 @@ use super::{Law, Parameters, TimeFunction};
 use crate::error::{Error, Result};
 use crate::fmu::{Causality, Fmu};
 use std::sync::Arc;
-use std::time::Instant;
 
 // The accessors of the current point and of what the run measured.
 mod access;
@@ -138,24 +138,55 @@ pub struct System {
     /// Per component: the distribution of one fmi2DoStep's wall time.
     do_step_times: Vec<Histogram>,
     /// The clock before the first doStep of a step and after each (in stepping order).
-    stamps: Vec<Instant>,
+    stamps: Vec<u64>,
     /// Points recorded: every `record_every`-th and the last; at the others only the
     /// outputs something reads are read ([`System::set_record_every`]).
     record_every: usize,
+    /// `k % record_every`, kept by counting (the loop asks at every point; a division
+    /// each time costs more than the question).
+    record_phase: usize,
+    /// Per component, `feeds` split by kind: the exchange copies without a match per input.
+    gather: Vec<Gather>,
     /// Time the get/set calls too ([`System::set_time_exchange`]): per component, s.
     time_exchange: bool,
     exchange_s: Vec<f64>,
+    /// The get/set calls so timed (each added two clock readings to the loop).
+    exchange_calls: usize,
 }
 
-/// Runs `f`, adding its wall time to `acc` when `on`.
+/// A component's inputs by the kind of their source: (input, component, output),
+/// (input, signal), (input, port).
+#[derive(Debug, Clone, Default)]
+struct Gather {
+    outputs: Vec<(usize, usize, usize)>,
+    signals: Vec<(usize, usize)>,
+    ports: Vec<(usize, usize)>,
+}
+
+impl Gather {
+    fn of(feeds: &[(usize, Source)]) -> Gather {
+        let mut g = Gather::default();
+        for &(i, src) in feeds {
+            match src {
+                Source::Output(d, o) => g.outputs.push((i, d, o)),
+                Source::Signal(j) => g.signals.push((i, j)),
+                Source::Port(p) => g.ports.push((i, p)),
+            }
+        }
+        g
+    }
+}
+
+/// Runs `f`, adding its wall time to `acc` and one to `calls` when `on`.
 #[inline]
-fn timed<R>(on: bool, acc: &mut f64, f: impl FnOnce() -> R) -> R {
+fn timed<R>(on: bool, acc: &mut f64, calls: &mut usize, f: impl FnOnce() -> R) -> R {
     if !on {
         return f();
     }
-    let t0 = Instant::now();
+    let t0 = clock::now_ns();
     let r = f();
-    *acc += t0.elapsed().as_secs_f64();
+    *acc += clock::seconds(t0, clock::now_ns());
+    *calls += 1;
     r
 }
 
@@ -335,6 +366,7 @@ impl System {
         }
         let mut sys = System {
             order,
+            gather: feeds.iter().map(|f| Gather::of(f)).collect(),
             feeds,
             signals: setup.signals.iter().map(|s| s.value.clone()).collect(),
             signal_now: vec![0.0; setup.signals.len()],
@@ -375,10 +407,12 @@ impl System {
             k: 0,
             do_step_s: vec![0.0; count],
             do_step_times: vec![Histogram::default(); count],
-            stamps: vec![Instant::now(); count + 1],
+            stamps: vec![0; count + 1],
             record_every: 1,
+            record_phase: 0,
             time_exchange: false,
             exchange_s: vec![0.0; count],
+            exchange_calls: 0,
             sides,
         };
         if setup.signal_derivatives {
@@ -511,18 +545,25 @@ impl System {
         let full = self.recorded_point();
         for k in 0..self.order.step.len() {
             let c = self.order.step[k];
-            for &(i, src) in &self.feeds[c] {
-                let x = match src {
-                    Source::Output(d, o) => self.sides[d].real_out[o],
-                    Source::Signal(j) => self.signal_now[j],
-                    Source::Port(p) => self.port_now[p],
-                };
+            let g = &self.gather[c];
+            for &(i, d, o) in &g.outputs {
+                let x = self.sides[d].real_out[o];
                 self.sides[c].in_vals[i] = x;
             }
+            let in_vals = &mut self.sides[c].in_vals;
+            for &(i, j) in &g.signals {
+                in_vals[i] = self.signal_now[j];
+            }
+            for &(i, p) in &g.ports {
+                in_vals[i] = self.port_now[p];
+            }
             let side = &mut self.sides[c];
-            timed(self.time_exchange, &mut self.exchange_s[c], || {
-                side.write_inputs()
-            })?;
+            timed(
+                self.time_exchange,
+                &mut self.exchange_s[c],
+                &mut self.exchange_calls,
+                || side.write_inputs(),
+            )?;
             if !self.deriv_vrs[c].is_empty() {
                 for (d, &j) in self.deriv_now[c].iter_mut().zip(&self.deriv_signals[c]) {
                     *d = self.signals[j].rate(t);
@@ -533,9 +574,12 @@ impl System {
                     &self.deriv_orders[c],
                     &self.deriv_now[c],
                 );
-                timed(self.time_exchange, &mut self.exchange_s[c], || {
-                    side.inst.set_real_input_derivatives(vrs, orders, now)
-                })?;
+                timed(
+                    self.time_exchange,
+                    &mut self.exchange_s[c],
+                    &mut self.exchange_calls,
+                    || side.inst.set_real_input_derivatives(vrs, orders, now),
+                )?;
             }
             if self.order.reread[c] {
                 self.read_side(c, full)?;
@@ -548,13 +592,18 @@ impl System {
     /// those another component takes.
     fn read_side(&mut self, c: usize, full: bool) -> Result<()> {
         let side = &mut self.sides[c];
-        timed(self.time_exchange, &mut self.exchange_s[c], || {
-            if full {
-                side.read_outputs()
-            } else {
-                side.read_linked()
-            }
-        })
+        timed(
+            self.time_exchange,
+            &mut self.exchange_s[c],
+            &mut self.exchange_calls,
+            || {
+                if full {
+                    side.read_outputs()
+                } else {
+                    side.read_linked()
+                }
+            },
+        )
     }
 
     /// One communication step: fmi2DoStep on each component in order, the outputs read at
@@ -566,20 +615,22 @@ impl System {
         // second's (what lies between is a few instructions): N + 1 readings for N FMUs.
         // The bookkeeping waits until every doStep is done, so that none of it is timed.
         let count = self.order.step.len();
-        self.stamps[0] = Instant::now();
+        self.stamps[0] = clock::now_ns();
         for k in 0..count {
             self.sides[self.order.step[k]].inst.do_step(t, self.h)?;
-            self.stamps[k + 1] = Instant::now();
+            self.stamps[k + 1] = clock::now_ns();
         }
         for k in 0..count {
             let c = self.order.step[k];
-            let dt = self.stamps[k + 1]
-                .duration_since(self.stamps[k])
-                .as_secs_f64();
+            let dt = clock::seconds(self.stamps[k], self.stamps[k + 1]);
             self.do_step_s[c] += dt;
             self.do_step_times[c].add(dt);
         }
         self.k += 1;
+        self.record_phase += 1;
+        if self.record_phase == self.record_every {
+            self.record_phase = 0;
+        }
         let full = self.recorded_point();
         for k in 0..self.order.step.len() {
             let c = self.order.step[k];
