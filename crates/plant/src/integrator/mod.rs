@@ -24,7 +24,11 @@
 //! while the Jacobian and the step size stay: in a closed-loop sine run (1 ms steps, callgrind)
 //! that took the plant's step from 23.9k to 17.5k instructions under FPVC and from 32.8k
 //! to 26.6k under VPVC, the trajectories within 1e-4 deg of DP5 at rtol 1e-9 either way.
-//! No allocation.
+//! Kept for 8 steps it saved 4.5 % more of the closed loop and took the campaign's angles to
+//! 1.5e-2 deg of DP5 at 1e-9, beyond issue 12's 1e-2. The step is set by accuracy in the states
+//! that matter: the spool speeds are weighted at their natural scale (the plant's `NOMINAL`);
+//! weighted at 100 /s they set VPVC's steps, 2.5 trial steps per ms against 1.02 now
+//! (`cargo run --release -p system --example trial_steps`). No allocation.
 //!
 //! **A bounded step.** [`rosenbrock`] never takes a substep smaller than
 //! `min(H, BUDGET_INTERVAL) / MAX_SUBSTEPS` (H the communication step, [`BUDGET_INTERVAL`]
