@@ -64,6 +64,16 @@ pub unsafe fn stepped_instance<M: CoSimModel>(input: f64) -> (fmi2Component, Vec
     for k in 0..20 {
         assert_eq!(ffi::do_step::<M>(c, k as f64 * 1e-3, 1e-3, 1), OK);
     }
+    let bytes = serialized_state::<M>(c);
+    (c, bytes)
+}
+
+/// The bytes of `c`'s current state: fmi2GetFMUstate, fmi2SerializeFMUstate, then the state
+/// freed.
+///
+/// # Safety
+/// `c` is a live instance of `M`.
+pub unsafe fn serialized_state<M: CoSimModel>(c: fmi2Component) -> Vec<u8> {
     let mut s: fmi2FMUstate = null_mut();
     assert_eq!(ffi::get_fmu_state::<M>(c, &mut s), OK);
     let mut n = 0;
@@ -74,7 +84,7 @@ pub unsafe fn stepped_instance<M: CoSimModel>(input: f64) -> (fmi2Component, Vec
         OK
     );
     assert_eq!(ffi::free_fmu_state::<M>(c, &mut s), OK);
-    (c, bytes)
+    bytes
 }
 
 /// fmi2DeSerializeFMUstate of `bytes`; frees the state if one was made.

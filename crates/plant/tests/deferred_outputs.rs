@@ -6,7 +6,7 @@
 //! stepped again.
 
 use fmi_export::sys::*;
-use fmi_export::testing::initializing_instance;
+use fmi_export::testing::{initializing_instance, serialized_state};
 use fmi_export::{ffi, CoSimModel};
 use model_description::Kind;
 use plant::Plant;
@@ -60,20 +60,6 @@ fn commands(k: u32) -> [f64; 3] {
             260.0
         },
     ]
-}
-
-unsafe fn serialized(c: fmi2Component) -> Vec<u8> {
-    let mut s: fmi2FMUstate = null_mut();
-    assert_eq!(ffi::get_fmu_state::<Plant>(c, &mut s), OK);
-    let mut n = 0;
-    assert_eq!(ffi::serialized_fmu_state_size::<Plant>(c, s, &mut n), OK);
-    let mut bytes = vec![0u8; n];
-    assert_eq!(
-        ffi::serialize_fmu_state::<Plant>(c, s, bytes.as_mut_ptr() as *mut _, n),
-        OK
-    );
-    assert_eq!(ffi::free_fmu_state::<Plant>(c, &mut s), OK);
-    bytes
 }
 
 /// fmi2DeSerializeFMUstate of `bytes`, then fmi2SetFMUstate of it.
@@ -131,7 +117,7 @@ fn deferred_outputs_equal_the_direct_plants_bit_for_bit() {
                 );
             }
             if k == 700 && !replayed {
-                saved = Some((k, serialized(c), direct.clone()));
+                saved = Some((k, serialized_state::<Plant>(c), direct.clone()));
             }
             let t = k as f64 * H;
             assert_eq!(ffi::do_step::<Plant>(c, t, H, 1), OK);
