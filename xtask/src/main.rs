@@ -10,8 +10,8 @@
 //! - `test`: `fmu`, the check of the shipped binaries (`shipped`), then every Rust test, then
 //!   the Python checks (fmpy) in a venv it makes.
 //! - `paper`: `fmu`, then the paper's campaign with the harness, into `results/`.
-//! - `bench`: `fmu`, then `harness bench`: the campaign on one core per plant solver, one
-//!   table.
+//! - `bench`: `fmu`, then `harness bench --realtime`: the campaign on one core per plant
+//!   solver (SCHED_FIFO where the machine grants it), one table.
 //! - `study`: `fmu`, then the study of issue 14 (`harness study`), into `study/`.
 
 mod baseline;
@@ -74,7 +74,8 @@ enum Cmd {
     /// Package the FMUs and run the C master, a closed loop and FMU-state loops under valgrind.
     Valgrind,
     /// Package the FMUs and run the paper's campaign on one core per plant solver: one
-    /// table (real-time factor, doStep cost and p99.9 per FMU, the master's cost).
+    /// table (real-time factor, doStep cost and p99.9 per FMU, the master's cost), under
+    /// real-time scheduling where the machine grants it.
     Bench,
     /// Package the FMUs and run the paper's experiments (report in results/).
     Paper {
@@ -495,8 +496,10 @@ fn harness_on_packaged(sub: &str) -> Result<Command> {
     Ok(c)
 }
 
+/// The bench as a 1 kHz rig runs (`harness bench --realtime`): real-time scheduling where
+/// the machine grants it, so that the doStep maximum is the FMU's, not other processes'.
 fn bench() -> Result<()> {
-    run(&mut harness_on_packaged("bench")?)
+    run(harness_on_packaged("bench")?.arg("--realtime"))
 }
 
 /// `fmu`, then `harness study` into `out`.

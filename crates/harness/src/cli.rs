@@ -118,6 +118,10 @@ pub enum Command {
         /// Folder with the FMUs [default: $VPVC_FMU_DIR or <workspace>/target/fmu].
         #[arg(long)]
         fmu_dir: Option<PathBuf>,
+        /// Run as a 1 kHz rig does: SCHED_FIFO on one CPU, memory locked (root or
+        /// RLIMIT_RTPRIO; refused, the bench runs normally and says so).
+        #[arg(long)]
+        realtime: bool,
     },
     /// List the built-in scenarios.
     List,
@@ -395,12 +399,24 @@ pub fn main_with(cli: Cli) -> Result<()> {
             }
             Ok(())
         }
-        Command::Bench { fmu_dir } => {
+        Command::Bench { fmu_dir, realtime } => {
+            use crate::bench::realtime::{Realtime, PRIORITY};
             let fmus = Fmus::load(&fmu_dir.unwrap_or_else(default_fmu_dir))?;
             let before = crate::bench::load_average();
-            let rows = crate::bench::run(&fmus)?;
+            let rt = realtime.then(|| Realtime::enter(PRIORITY));
+            let rest = match &rt {
+                Some(Ok(rt)) => rt.rest(),
+                _ => std::time::Duration::ZERO,
+            };
+            let rows = crate::bench::run(&fmus, rest)?;
+            let scheduling = match &rt {
+                Some(Ok(rt)) => rt.describe(),
+                Some(Err(why)) => format!("normal ({why})"),
+                None => "normal".into(),
+            };
+            drop(rt);
             println!(
-                "machine: {}; load average (1, 5, 15 min) {before} before, {} after",
+                "machine: {}; load average (1, 5, 15 min) {before} before, {} after; scheduling: {scheduling}",
                 crate::bench::machine(),
                 crate::bench::load_average()
             );

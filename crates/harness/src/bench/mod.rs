@@ -1,6 +1,7 @@
 //! `harness bench` (and `cargo xtask bench`): the paper's campaign on one core per plant
 //! solver, one table: real-time factor, the cost per communication step of each FMU's
-//! doStep and of the master, and the doStep wall-time distribution.
+//! doStep and of the master, and the doStep wall-time distribution; with `--realtime`
+//! under SCHED_FIFO on one CPU ([`realtime`]), as a 1 kHz rig runs.
 //!
 //! The master's cost is the loop's wall time less the time inside the two doSteps, per
 //! communication step: its own work (wiring, signals, recording, the doStep clock: N + 1
@@ -18,12 +19,16 @@
 //! run) times [`StepTiming::exchange_calls`] is taken off. What is left is the master's
 //! work as the second run does it, but for the cache effects of the extra readings.
 
+pub mod realtime;
+
 use crate::cosim::{clock, Fmus, Percentiles, StepTiming};
 use crate::error::Result;
 use crate::fmu::ModelDescription;
 use crate::paper::{self, run_many_with, Campaign, CampaignOptions};
 use crate::report;
+use crate::scenario::Scenario;
 use std::fmt::Write;
+use std::time::Duration;
 
 /// The plant's solvers compared: its `solver.method` value and the relative tolerance each
 /// is run at (for the plant's default method, its default tolerance).
@@ -135,9 +140,35 @@ fn master_us(c: &Campaign, clock_s: f64) -> f64 {
     t / steps.max(1) as f64 * 1e6
 }
 
+/// The campaign on one thread; with a `rest`, one run at a time with that pause before
+/// each, which the wall time leaves out ([`realtime`]).
+fn campaign(
+    scenarios: &[Scenario],
+    fmus: &Fmus,
+    opts: &CampaignOptions,
+    rest: Duration,
+) -> Result<Campaign> {
+    if rest.is_zero() {
+        return run_many_with(scenarios, fmus, opts);
+    }
+    let mut all = Campaign {
+        fmus: fmus.clone(),
+        runs: Vec::with_capacity(scenarios.len()),
+        wall_time_s: 0.0,
+        jobs: 1,
+    };
+    for s in scenarios {
+        std::thread::sleep(rest);
+        let c = run_many_with(std::slice::from_ref(s), fmus, opts)?;
+        all.wall_time_s += c.wall_time_s;
+        all.runs.extend(c.runs);
+    }
+    Ok(all)
+}
+
 /// Runs the campaign once per solver on one thread, and again recording every
-/// [`RECORD_EVERY`]-th point for the master's cost.
-pub fn run(fmus: &Fmus) -> Result<Vec<BenchRow>> {
+/// [`RECORD_EVERY`]-th point for the master's cost; `rest` before each run (zero: none).
+pub fn run(fmus: &Fmus, rest: Duration) -> Result<Vec<BenchRow>> {
     solvers(&fmus.plant.description)
         .into_iter()
         .map(|solver| {
@@ -153,10 +184,10 @@ pub fn run(fmus: &Fmus) -> Result<Vec<BenchRow>> {
                 time_exchange,
                 ..Default::default()
             };
-            let c = run_many_with(&scenarios, fmus, &opts(1, false))?;
-            let sparse = run_many_with(&scenarios, fmus, &opts(RECORD_EVERY, false))?;
+            let c = campaign(&scenarios, fmus, &opts(1, false), rest)?;
+            let sparse = campaign(&scenarios, fmus, &opts(RECORD_EVERY, false), rest)?;
             let clock_s = clock_reading_s();
-            let timed = run_many_with(&scenarios, fmus, &opts(RECORD_EVERY, true))?;
+            let timed = campaign(&scenarios, fmus, &opts(RECORD_EVERY, true), rest)?;
             let s = report::summary(&c);
             let steps: usize = c.runs.iter().map(|r| r.timing.steps).sum();
             let per = |f: fn(&crate::cosim::StepTiming) -> f64| {
