@@ -422,19 +422,18 @@ impl Plant {
     }
 
     /// [`Self::arm`], kept between steps: building it takes three `sin_cos`, comparing the
-    /// parameters it was built from a few dozen instructions (a parameter may be set
-    /// between any two steps).
-    fn arm_now(&mut self) -> Arm {
-        let p = &self.params;
-        let mounts = [p.cylinders[0].mount, p.cylinders[1].mount];
-        match self.arm_memo {
-            Some(a) if a.body == p.arm && a.mounts == mounts => a,
-            _ => {
-                let a = self.arm();
-                self.arm_memo = Some(a);
-                a
-            }
+    /// parameters it was built from about 100 instructions (a parameter may be set between
+    /// any two steps; a key of their bits, compared branch-free, took longer to build).
+    /// Borrowed, not copied (the arm is about 60 numbers), and a function of the two fields
+    /// so that the step can borrow the others beside it.
+    fn arm_now<'a>(memo: &'a mut Option<Arm>, p: &Params) -> &'a Arm {
+        let [c0, c1] = &p.cylinders;
+        let fresh = matches!(memo, Some(a)
+            if a.body == p.arm && a.mounts[0] == c0.mount && a.mounts[1] == c1.mount);
+        if !fresh {
+            *memo = None;
         }
+        memo.get_or_insert_with(|| Arm::new(p.arm, [c0.mount, c1.mount]))
     }
 
     /// Relative tolerance in use: the parameter (0 = the method's own), tightened by the
@@ -498,9 +497,9 @@ impl Plant {
     pub fn update_outputs(&mut self) {
         let mut dy = [0.0; N];
         let u = self.inputs.clamped(&self.params);
-        let arm = self.arm_now();
+        let arm = Self::arm_now(&mut self.arm_memo, &self.params);
         let pose = Pose::new([self.y[idx::Q[0]], self.y[idx::Q[1]]]);
-        self.out = evaluate_at(&self.params, &arm, &u, &self.y, &pose, &mut dy);
+        self.out = evaluate_at(&self.params, arm, &u, &self.y, &pose, &mut dy);
         // Outputs only, so not in the derivative function.
         let qd = self.out.angular_velocity;
         self.out.hand_position = arm.body.hand_position_at(&pose);
@@ -569,8 +568,8 @@ impl Plant {
                 "communication step must be positive and finite, got {h}"
             ));
         }
-        let arm = self.arm_now();
         let rtol = self.rtol();
+        let arm = Self::arm_now(&mut self.arm_memo, &self.params);
         // the parameters borrowed beside the state, not copied (a kilobyte per step)
         let p = &self.params;
         let u = self.inputs.clamped(p);
@@ -581,7 +580,7 @@ impl Plant {
             h_min: H_MIN,
         };
         let f = |y: &[f64; N], dy: &mut [f64; N]| {
-            evaluate(p, &arm, &u, y, dy);
+            evaluate(p, arm, &u, y, dy);
         };
         match p.method {
             Method::Dopri5 => self
@@ -592,7 +591,7 @@ impl Plant {
                 h,
                 &tol,
                 f,
-                &mut StiffSolver::new(p, &arm, &u, &mut self.jacobian, &mut self.factors),
+                &mut StiffSolver::new(p, arm, &u, &mut self.jacobian, &mut self.factors),
                 |y| project(p, y),
             )?,
         }
