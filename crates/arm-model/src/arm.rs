@@ -220,6 +220,20 @@ impl Body {
         }
     }
 
+    /// A body of `params`, with this one's sine and cosine of the CoG angle if the angle is
+    /// the same bit for bit (a payload estimate changes the masses only), else taken anew.
+    #[inline]
+    pub fn with_params(&self, params: ArmParams) -> Self {
+        if params.eps_m1.to_bits() == self.params.eps_m1.to_bits() {
+            Body {
+                params,
+                cog: self.cog,
+            }
+        } else {
+            Body::new(params)
+        }
+    }
+
     /// [`ArmParams::gravity`] at a pose.
     #[inline]
     pub fn gravity(&self, pose: &Pose) -> [f64; 2] {

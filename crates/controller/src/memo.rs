@@ -16,7 +16,7 @@
 
 use crate::demand_filter::Discretisation;
 use crate::feedforward::{Actuator, AxisDemand, Prediction, Pressures};
-use arm_model::ArmParams;
+use arm_model::{ArmParams, Body};
 use std::cell::Cell;
 use std::fmt;
 
@@ -99,6 +99,10 @@ pub struct Memos {
     pub rate_decay: Memo<2, Option<f64>>,
     /// The filter discretisation of the last sample (bandwidth, sample period).
     pub discretisation: Memo<2, Discretisation>,
+    /// The arm's body (its CoG angle's `sin_cos`) of the last load prediction's CoG angle,
+    /// for [`arm_model::Body::with_params`]: the angle is a parameter, where a payload
+    /// estimate changes the masses of every prediction.
+    pub body: Memo<1, Body>,
 }
 
 /// The arguments of the load prediction: q, qd, qdd, hand force, Kf, the arm parameters.

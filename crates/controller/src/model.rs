@@ -28,6 +28,7 @@ use crate::memo::{force_key, prediction_key, Memos};
 use crate::params::{Mode, Params, PiGains, JOINTS};
 use crate::pending::Pending;
 use crate::pressure_rate::PressureRate;
+use arm_model::Body;
 use fmi_export::CoSimModel;
 use model_description::{Kind, ModelInfo, Variable};
 use serde::{Deserialize, Serialize};
@@ -323,8 +324,13 @@ impl Controller {
         );
         let (dxp_dq, force) = self.memos.forces.get(key, || {
             let dxp_dq = [k[0].dxp_dq(q[0]), k[1].dxp_dq(q[1])];
+            let body = self
+                .memos
+                .body
+                .get([predicted_arm.eps_m1], || Body::new(predicted_arm))
+                .with_params(predicted_arm);
             let force = cylinder_forces(
-                &predicted_arm,
+                &body,
                 h.cylinder_damping,
                 q,
                 qd,
