@@ -141,7 +141,7 @@ pub struct Lever {
 /// offset and of `q` (angle sums), so [`Self::at`] gives the length, extension and lever of
 /// [`CylinderMount::length`], [`CylinderMount::extension`] and [`CylinderMount::dxp_dq`]
 /// (to rounding) from the sine and cosine of `q` with one square root and no libm call.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct MountTerms {
     /// Of gamma's offset.
     offset: SinCos,

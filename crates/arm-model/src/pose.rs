@@ -3,8 +3,10 @@
 //! ([`crate::MountTerms`]) is a product of them and of constants (angle-sum identities),
 //! so that one evaluation of the dynamics takes two `sin_cos` instead of a dozen libm calls.
 
+use serde::{Deserialize, Serialize};
+
 /// The sine and cosine of one angle.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct SinCos {
     pub sin: f64,
     pub cos: f64,

@@ -3,7 +3,7 @@
 //! per metre), the feed-forward on cylinder velocities and forces.
 
 use crate::params::JOINTS;
-use arm_model::{CylinderMount, Joint};
+use arm_model::{CylinderMount, Joint, MountTerms, SinCos};
 use model_description::Number;
 use serde::{Deserialize, Serialize};
 
@@ -25,6 +25,8 @@ pub struct JointKinematics {
     pub mount: CylinderMount,
     /// The angle range that maps to rod extensions within the stroke +- END_STOP_MARGIN.
     pub angle_range: (f64, f64),
+    /// The mounting's constants for [`Self::dxp_dq_at`].
+    terms: MountTerms,
 }
 
 impl JointKinematics {
@@ -54,6 +56,7 @@ impl JointKinematics {
         let k = JointKinematics {
             mount,
             angle_range: (a.min(b), a.max(b)),
+            terms: MountTerms::new(&mount),
         };
         let least = mount.lever_arm(a).min(mount.lever_arm(b));
         if least.is_nan() || least < MIN_LEVER_ARM {
@@ -102,7 +105,16 @@ impl JointKinematics {
 
     /// dxp/dq, signed (extension positive), kept away from zero.
     pub fn dxp_dq(&self, q: f64) -> f64 {
-        let d = self.mount.dxp_dq(q);
+        self.away_from_zero(self.mount.dxp_dq(q))
+    }
+
+    /// [`Self::dxp_dq`] at the angle whose sine and cosine are `q` (a [`arm_model::Pose`]'s):
+    /// by angle sums, no libm call (equal to rounding).
+    pub fn dxp_dq_at(&self, q: SinCos) -> f64 {
+        self.away_from_zero(self.terms.at(q).dxp_dq)
+    }
+
+    fn away_from_zero(&self, d: f64) -> f64 {
         let s = match self.mount.joint {
             Joint::Shoulder => 1.0,
             Joint::Elbow => -1.0,
@@ -133,6 +145,19 @@ mod tests {
             }
             assert_eq!(k.clamp_angle(1e300), hi);
             assert_eq!(k.clamp_angle(-1e300), lo);
+        }
+    }
+
+    #[test]
+    fn dxp_dq_by_angle_sums_is_libms_to_rounding() {
+        for k in JointKinematics::hyq() {
+            let (lo, hi) = k.angle_range;
+            for i in 0..=1000 {
+                let q = lo + (hi - lo) * i as f64 / 1000.0;
+                let (a, b) = (k.dxp_dq_at(SinCos::of(q)), k.dxp_dq(q));
+                // lever arms of 14..45 mm: 1e-15 m is a few units of the last place
+                assert!((a - b).abs() <= 1e-15, "{:?} q = {q}: {a} {b}", k.joint());
+            }
         }
     }
 

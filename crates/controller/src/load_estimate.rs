@@ -72,7 +72,7 @@
 use crate::kinematics::JointKinematics;
 use crate::load_prediction::cylinder_forces;
 use crate::params::HydraulicModel;
-use arm_model::{ArmParams, Body};
+use arm_model::{ArmParams, Body, Pose};
 use serde::{Deserialize, Serialize};
 
 /// The integrator path's default gain, N per unit of valve opening: about `2 dP Ap / x` of the
@@ -182,11 +182,12 @@ impl LoadEstimate {
     pub fn apply(&self, s: &Instant) -> Applied {
         let k = s.kinematics;
         let h = s.hydraulics;
-        let d = [k[0].dxp_dq(s.measured[0]), k[1].dxp_dq(s.measured[1])];
+        let pose = Pose::new(s.measured);
+        let d = [k[0].dxp_dq_at(pose.joint[0]), k[1].dxp_dq_at(pose.joint[1])];
         let predicted = cylinder_forces(
             &Body::new(*s.arm),
             h.cylinder_damping,
-            s.measured,
+            &pose,
             s.qd,
             s.qdd,
             d,
@@ -347,9 +348,24 @@ mod tests {
             for q in [[-0.5, 1.6], [0.2, 1.0], [-1.0, 2.2]] {
                 let d = [k[0].dxp_dq(q[0]), k[1].dxp_dq(q[1])];
                 let z = [0.0; 2];
-                let actual = cylinder_forces(&Body::new(real), h.cylinder_damping, q, z, z, d, z);
-                let predicted =
-                    cylinder_forces(&Body::new(model), h.cylinder_damping, q, z, z, d, z);
+                let actual = cylinder_forces(
+                    &Body::new(real),
+                    h.cylinder_damping,
+                    &Pose::new(q),
+                    z,
+                    z,
+                    d,
+                    z,
+                );
+                let predicted = cylinder_forces(
+                    &Body::new(model),
+                    h.cylinder_damping,
+                    &Pose::new(q),
+                    z,
+                    z,
+                    d,
+                    z,
+                );
                 let s = Sample {
                     arm: &model,
                     hydraulics: &h,

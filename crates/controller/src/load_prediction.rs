@@ -19,16 +19,14 @@ pub const HAND_FORCE_LIMIT: f64 = 1e6;
 pub fn cylinder_forces(
     body: &Body,
     kf: f64,
-    q: [f64; 2],
+    pose: &Pose,
     qd: [f64; 2],
     qdd: [f64; 2],
     dxp_dq: [f64; 2],
     f: [f64; 2],
 ) -> [f64; 2] {
-    // one pose for both (its sines and cosines taken once)
-    let pose = Pose::new(q);
-    let tau = body.inverse_dynamics(&pose, qd, qdd);
-    let jtf = body.params.hand_force_torques_at(&pose, f);
+    let tau = body.inverse_dynamics(pose, qd, qdd);
+    let jtf = body.params.hand_force_torques_at(pose, f);
     std::array::from_fn(|i| (tau[i] - jtf[i]) / dxp_dq[i] + kf * (dxp_dq[i] * qd[i]))
 }
 
@@ -44,7 +42,15 @@ mod tests {
         let k = JointKinematics::hyq();
         let q = [-30f64.to_radians(), 90f64.to_radians()];
         let d = [k[0].dxp_dq(q[0]), k[1].dxp_dq(q[1])];
-        let f = cylinder_forces(&Body::new(arm), 2500.0, q, [0.0; 2], [0.0; 2], d, [0.0; 2]);
+        let f = cylinder_forces(
+            &Body::new(arm),
+            2500.0,
+            &Pose::new(q),
+            [0.0; 2],
+            [0.0; 2],
+            d,
+            [0.0; 2],
+        );
         // Forearm at 60 deg from down: G2 = 9.81*0.881*0.1254*sin(60 deg) = 0.9386 N m,
         // over the elbow's dxp/dq = -44.7 mm: F2 = -21.0 N (the cylinder pulls).
         assert!((f[1] + 0.9386 / 0.0447).abs() < 0.1, "{}", f[1]);
@@ -64,8 +70,24 @@ mod tests {
         let d = [0.0437, -0.0447];
         // v = d qd = [0.1, -0.2] m/s.
         let qd = [0.1 / d[0], -0.2 / d[1]];
-        let a = cylinder_forces(&Body::new(arm), 0.0, q, qd, [0.0; 2], d, [0.0; 2]);
-        let b = cylinder_forces(&Body::new(arm), 2500.0, q, qd, [0.0; 2], d, [0.0; 2]);
+        let a = cylinder_forces(
+            &Body::new(arm),
+            0.0,
+            &Pose::new(q),
+            qd,
+            [0.0; 2],
+            d,
+            [0.0; 2],
+        );
+        let b = cylinder_forces(
+            &Body::new(arm),
+            2500.0,
+            &Pose::new(q),
+            qd,
+            [0.0; 2],
+            d,
+            [0.0; 2],
+        );
         assert!((b[0] - a[0] - 250.0).abs() < 1e-9 && (b[1] - a[1] + 500.0).abs() < 1e-9);
     }
 
@@ -83,8 +105,16 @@ mod tests {
         for q in [[-0.5, 1.6], [0.3, 0.4], [-1.0, 2.2]] {
             let d = [k[0].dxp_dq(q[0]), k[1].dxp_dq(q[1])];
             let z = [0.0; 2];
-            let a = cylinder_forces(&Body::new(heavy), 2500.0, q, z, z, d, z);
-            let b = cylinder_forces(&Body::new(light), 2500.0, q, z, z, d, [0.0, -m * light.g]);
+            let a = cylinder_forces(&Body::new(heavy), 2500.0, &Pose::new(q), z, z, d, z);
+            let b = cylinder_forces(
+                &Body::new(light),
+                2500.0,
+                &Pose::new(q),
+                z,
+                z,
+                d,
+                [0.0, -m * light.g],
+            );
             for i in 0..2 {
                 assert!(
                     (a[i] - b[i]).abs() < 1e-9 * a[i].abs().max(1.0),
@@ -97,8 +127,8 @@ mod tests {
         let q = [0.0, std::f64::consts::FRAC_PI_2];
         let d = [k[0].dxp_dq(q[0]), k[1].dxp_dq(q[1])];
         let z = [0.0; 2];
-        let a = cylinder_forces(&Body::new(light), 0.0, q, z, z, d, z);
-        let b = cylinder_forces(&Body::new(light), 0.0, q, z, z, d, [100.0, 0.0]);
+        let a = cylinder_forces(&Body::new(light), 0.0, &Pose::new(q), z, z, d, z);
+        let b = cylinder_forces(&Body::new(light), 0.0, &Pose::new(q), z, z, d, [100.0, 0.0]);
         assert!(
             (b[0] - a[0] + 0.35 * 100.0 / d[0]).abs() < 1e-9,
             "{a:?} {b:?}"

@@ -28,7 +28,7 @@ use crate::memo::{force_key, prediction_key, Memos};
 use crate::params::{Mode, Params, PiGains, JOINTS};
 use crate::pending::Pending;
 use crate::pressure_rate::PressureRate;
-use arm_model::Body;
+use arm_model::{Body, Pose};
 use fmi_export::CoSimModel;
 use model_description::{Kind, ModelInfo, Variable};
 use serde::{Deserialize, Serialize};
@@ -323,7 +323,9 @@ impl Controller {
             predicted_hand_force,
         );
         let (dxp_dq, force) = self.memos.forces.get(key, || {
-            let dxp_dq = [k[0].dxp_dq(q[0]), k[1].dxp_dq(q[1])];
+            // one pose for the levers and the dynamics (two sin_cos; angle sums for the rest)
+            let pose = Pose::new(q);
+            let dxp_dq = [k[0].dxp_dq_at(pose.joint[0]), k[1].dxp_dq_at(pose.joint[1])];
             let body = self
                 .memos
                 .body
@@ -332,7 +334,7 @@ impl Controller {
             let force = cylinder_forces(
                 &body,
                 h.cylinder_damping,
-                q,
+                &pose,
                 qd,
                 qdd,
                 dxp_dq,
