@@ -9,8 +9,8 @@
 //! (zero-order hold). Neither step reads the other's state, so their order is free: the plant
 //! goes first, so that a step ending between instants leaves the controller at its instant
 //! (the harness steps the controller first; the results are the same). The models' own calls are the ones the export layer makes for the pair
-//! (the controller's `calculate_values` after its inputs are set, the layer's clock as each
-//! model's time; the plant's outputs computed at its step's end, where the layer computes
+//! (the controller's `calculate_values` after its inputs are set, its step taking that
+//! evaluation as `do_step_current` does, the layer's clock as each model's time; the plant's outputs computed at its step's end, where the layer computes
 //! them at the next get, from the same state and inputs), so at a communication step of `Ts`
 //! every output equals the pair's under the harness bit for bit.
 //!
@@ -156,8 +156,9 @@ impl ArmSystem {
         Ok(())
     }
 
-    /// The interval from the present point to instant k + 1, then the exchange there.
-    fn finish_interval(&mut self) -> Result<(), String> {
+    /// The interval from the present point to instant k + 1, then, with `exchange`, the
+    /// exchange there (without, it is left to calculate_values: `do_step_current`).
+    fn finish_interval(&mut self, exchange: bool) -> Result<(), String> {
         let ts = self.controller.params.sample_period;
         let clock = self.clock(self.k);
         let next = self.instant(self.k + 1);
@@ -170,13 +171,43 @@ impl ArmSystem {
             self.controller.calculate_values(clock);
             self.dirty.controller = false;
         }
+        // The controller's evaluation of instant k is current (made by the exchange there, or
+        // just above, after anything was set): its step takes it, as the export layer's
+        // step of the pair does, and leaves the outputs at k + 1 to the exchange there. Its
+        // plain do_step would evaluate instant k again and k + 1 from the old inputs: three
+        // evaluations an instant, where the pair makes one.
         self.controller
-            .do_step(clock, ts)
+            .do_step_current(clock, ts, true)
             .map_err(in_system_names::<Ctrl>)?;
         self.k += 1;
         self.now = next;
-        self.exchange();
+        if exchange {
+            self.exchange();
+        }
         Ok(())
+    }
+
+    /// doStep over `h` from the present point; with `exchange_at_end`, the exchange at the
+    /// instant it ends on too (else calculate_values makes it, from the inputs set by then).
+    fn step(&mut self, h: f64, exchange_at_end: bool) -> Result<(), String> {
+        let tol = 1e-9 * self.controller.params.sample_period;
+        let end = self.now + h;
+        self.warnings = 0;
+        loop {
+            let next = self.instant(self.k + 1);
+            if next > end + tol {
+                if end > self.now {
+                    self.plant_step(self.now, end - self.now)?;
+                    self.now = end;
+                }
+                return Ok(());
+            }
+            let last = next >= end - tol;
+            self.finish_interval(exchange_at_end || !last)?;
+            if last {
+                return Ok(());
+            }
+        }
     }
 
     /// Sets system input `j` at the present communication point.
@@ -294,23 +325,21 @@ impl CoSimModel for ArmSystem {
     }
 
     fn do_step(&mut self, _t: f64, h: f64) -> Result<(), String> {
-        let tol = 1e-9 * self.controller.params.sample_period;
-        let end = self.now + h;
-        self.warnings = 0;
-        loop {
-            let next = self.instant(self.k + 1);
-            if next > end + tol {
-                if end > self.now {
-                    self.plant_step(self.now, end - self.now)?;
-                    self.now = end;
-                }
-                return Ok(());
-            }
-            self.finish_interval()?;
-            if next >= end - tol {
-                return Ok(());
-            }
+        self.step(h, true)
+    }
+
+    /// The exchange at the instant a step ends on is left to calculate_values at the next get
+    /// (or to the next step): a master sets the system's inputs there before it reads the
+    /// outputs, so an exchange from the inputs of the step's start would be made again (each
+    /// one evaluates the control law). One exchange per instant, as the pair's one
+    /// evaluation per communication point.
+    const STEP_DEFERS_VALUES: bool = true;
+
+    fn do_step_current(&mut self, t: f64, h: f64, current: bool) -> Result<(), String> {
+        if !current {
+            self.calculate_values(t);
         }
+        self.step(h, false)
     }
 
     fn step_warnings(&self, _h: f64) -> u32 {

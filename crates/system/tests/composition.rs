@@ -185,6 +185,33 @@ fn a_step_of_n_sample_periods_is_n_steps_of_one_bit_for_bit() {
 }
 
 #[test]
+fn deferred_steps_give_the_plain_steps_outputs_bit_for_bit() {
+    // do_step_current leaves the exchange at the step's end to calculate_values (or, with
+    // current = false, to the next step); do_step makes it. Steps of 1, 3 and 2.5 sample
+    // periods, the demands set between some of them.
+    let (mut plain, mut t) = at(Mode::Vpvc, -10.0, 100.0, 3);
+    let (mut deferred, _) = at(Mode::Vpvc, -10.0, 100.0, 3);
+    for k in 0..40 {
+        let h = [1.0, 3.0, 2.5, 1.0][k % 4] * TS;
+        if k % 3 == 0 {
+            for m in [&mut plain, &mut deferred] {
+                set(m, "shoulder.angle_demand", (-10.0 - k as f64).to_radians());
+                m.calculate_values(t);
+            }
+        }
+        plain.do_step(t, h).unwrap();
+        // a get after every other step only: else the next step makes the exchange
+        deferred.do_step_current(t, h, k % 2 == 1).unwrap();
+        if k % 2 == 0 {
+            deferred.calculate_values(t + h);
+            assert_eq!(outputs(&plain), outputs(&deferred), "step {k}");
+        }
+        assert_eq!(plain.position(), deferred.position());
+        t += h;
+    }
+}
+
+#[test]
 fn steps_between_sample_instants_hold_the_controller_and_integrate_the_plant_to_the_end() {
     let (mut m, _) = at(Mode::Vpvc, -10.0, 100.0, 5);
     let valve = |m: &ArmSystem| get(m, "controller.shoulder.position_error");
