@@ -1,7 +1,7 @@
 //! The control laws as the model applies them: VPVC feed-forward through the whole chain,
 //! FPVC, anti-windup, and outputs finite and in range for any input.
 
-use arm_model::CylinderMount;
+use arm_model::{CylinderMount, MountTerms, SinCos};
 use controller::feedforward::{self, AxisDemand};
 use controller::{Controller, Mode};
 use fmi_export::CoSimModel;
@@ -43,8 +43,16 @@ fn vpvc_chain_matches_the_feedforward_module() {
     let (s, e) = (CylinderMount::shoulder(), CylinderMount::elbow());
     let q = o.angle_demand_filtered;
     let qd = o.angle_demand_filtered_velocity;
-    let v = [s.dxp_dq(q[0]) * qd[0], e.dxp_dq(q[1]) * qd[1]];
+    // The lever arms by angle sums from the pose's sines and cosines, as the model takes them
+    // (equal to CylinderMount::dxp_dq's libm form to rounding).
+    let lever = |m: &CylinderMount, q: f64| MountTerms::new(m).at(SinCos::of(q)).dxp_dq;
+    let v = [lever(&s, q[0]) * qd[0], lever(&e, q[1]) * qd[1]];
     assert_eq!(o.velocity_demand, v);
+    let libm = [s.dxp_dq(q[0]) * qd[0], e.dxp_dq(q[1]) * qd[1]];
+    assert!(
+        (0..2).all(|i| (v[i] - libm[i]).abs() <= 1e-15 * libm[i].abs()),
+        "{v:?} {libm:?}"
+    );
     // The shoulder rises from -60 deg (its cylinder extends); the elbow straightens from
     // 130 deg (q2 falls, so its cylinder extends too).
     assert!(v[0] > 0.01 && v[1] > 0.01, "{v:?}");
