@@ -24,7 +24,7 @@ use crate::fpvc;
 use crate::kinematics::JointKinematics;
 use crate::load_estimate::{self, LoadEstimate};
 use crate::load_prediction::{cylinder_forces, HAND_FORCE_LIMIT};
-use crate::memo::{force_key, prediction_key, Memos};
+use crate::memo::Memos;
 use crate::params::{Mode, Params, PiGains, JOINTS};
 use crate::pending::Pending;
 use crate::pressure_rate::PressureRate;
@@ -103,7 +103,7 @@ pub struct Controller {
     /// The demand the filters were fed at the last sample (the ramp of a long step starts
     /// there), rad.
     filter_input: [f64; 2],
-    /// Memos of what the pending evaluation and the next step's first share (memo.rs).
+    /// Memos of what the control law computes from parameters only (memo.rs).
     #[serde(skip)]
     memos: Memos,
     /// The evaluation calculate_values made of the pending instant (pending.rs).
@@ -283,13 +283,10 @@ impl Controller {
         ];
         // The feedback error is taken against the raw demand (what tracking is judged
         // against); the feed-forward comes from the filtered one.
-        let key = [compared[0], compared[1], measured[0], measured[1]];
-        let errors = self.memos.errors.get(key, || {
-            [
-                k[0].position(compared[0]) - k[0].position(measured[0]),
-                k[1].position(compared[1]) - k[1].position(measured[1]),
-            ]
-        });
+        let errors = [
+            k[0].position(compared[0]) - k[0].position(measured[0]),
+            k[1].position(compared[1]) - k[1].position(measured[1]),
+        ];
         let h = &p.hydraulics;
         let le = &p.load_estimate;
         // With the estimate on, the prediction allows for the estimated force too, and the
@@ -316,32 +313,23 @@ impl Controller {
         } else {
             (p.arm, hand_force, None)
         };
-        let key = force_key(
-            &predicted_arm,
+        // one pose for the levers and the dynamics (two sin_cos; angle sums for the rest)
+        let pose = Pose::new(q);
+        let dxp_dq = [k[0].dxp_dq_at(pose.joint[0]), k[1].dxp_dq_at(pose.joint[1])];
+        let body = self
+            .memos
+            .body
+            .get([predicted_arm.eps_m1], || Body::new(predicted_arm))
+            .with_params(predicted_arm);
+        let force = cylinder_forces(
+            &body,
             h.cylinder_damping,
-            [q, qd, qdd],
+            &pose,
+            qd,
+            qdd,
+            dxp_dq,
             predicted_hand_force,
         );
-        let (dxp_dq, force) = self.memos.forces.get(key, || {
-            // one pose for the levers and the dynamics (two sin_cos; angle sums for the rest)
-            let pose = Pose::new(q);
-            let dxp_dq = [k[0].dxp_dq_at(pose.joint[0]), k[1].dxp_dq_at(pose.joint[1])];
-            let body = self
-                .memos
-                .body
-                .get([predicted_arm.eps_m1], || Body::new(predicted_arm))
-                .with_params(predicted_arm);
-            let force = cylinder_forces(
-                &body,
-                h.cylinder_damping,
-                &pose,
-                qd,
-                qdd,
-                dxp_dq,
-                predicted_hand_force,
-            );
-            (dxp_dq, force)
-        });
         let v = [dxp_dq[0] * qd[0], dxp_dq[1] * qd[1]];
         let gains = p.gains();
 
@@ -377,17 +365,15 @@ impl Controller {
                     },
                 ];
                 let (acts, pressures) = (h.actuators(), h.pressures());
-                let limits = [
+                let pred = feedforward::predict(
+                    &acts,
+                    &pressures,
+                    &demands,
                     p.supply_pressure_floor,
                     p.supply_pressure_margin,
                     p.rest_speed,
                     p.supply_pressure_max,
-                ];
-                let key = prediction_key(&acts, &pressures, &demands, limits);
-                let pred = self.memos.prediction.get(key, || {
-                    let [floor, margin, rest, ceiling] = limits;
-                    feedforward::predict(&acts, &pressures, &demands, floor, margin, rest, ceiling)
-                });
+                );
                 let ps = pred.supply_pressure;
                 let (ts, tau) = (p.sample_period, p.supply_pressure_rate_time_constant);
                 let decay = self
