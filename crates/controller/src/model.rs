@@ -428,8 +428,16 @@ impl Controller {
 
     /// Process the pending sample instant, sample `j` of the `n` in this step whose filter
     /// ramps start at `ramp_start`: outputs, then advance every state by Ts.
-    fn sample(&mut self, j: u64, n: u64, ramp_start: [f64; 2], kept: Option<Evaluation>) {
-        let ev = kept.unwrap_or_else(|| self.evaluate(self.next_sample_time()));
+    /// With `kept`, the evaluation calculate_values kept of it, if any, read in place.
+    fn sample(&mut self, j: u64, n: u64, ramp_start: [f64; 2], kept: bool) {
+        let fresh;
+        let ev = match self.pending.get(self.next_sample).filter(|_| kept) {
+            Some(e) => e,
+            None => {
+                fresh = self.evaluate(self.next_sample_time());
+                &fresh
+            }
+        };
         self.outputs = ev.outputs;
         let ts = self.params.sample_period;
         let f = self.params.filter_frequency;
@@ -598,10 +606,10 @@ impl Controller {
         }
         let n = self.samples_before(end);
         let ramp_start = self.filter_input;
-        let mut kept = self.pending.take(self.next_sample).filter(|_| current);
         for j in 0..n {
-            self.sample(j, n, ramp_start, kept.take());
+            self.sample(j, n, ramp_start, current && j == 0);
         }
+        self.pending.clear();
         if end_values && (end - self.next_sample_time()).abs() <= tol {
             self.outputs = self.evaluate(end).outputs;
         }

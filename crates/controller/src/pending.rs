@@ -20,12 +20,18 @@ impl<E> Pending<E> {
         self.0 = Some((k, e));
     }
 
-    /// The kept evaluation if it is of instant `k`; forgotten either way.
-    pub fn take(&mut self, k: u64) -> Option<E> {
-        match self.0.take() {
-            Some((j, e)) if j == k => Some(e),
+    /// The kept evaluation if it is of instant `k`, borrowed (an evaluation is a few hundred
+    /// bytes: the step reads it in place).
+    pub fn get(&self, k: u64) -> Option<&E> {
+        match &self.0 {
+            Some((j, e)) if *j == k => Some(e),
             _ => None,
         }
+    }
+
+    /// Forgets the kept evaluation.
+    pub fn clear(&mut self) {
+        self.0 = None;
     }
 }
 
