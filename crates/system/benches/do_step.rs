@@ -126,7 +126,9 @@ fn run_pair(mut m: Pair, n: usize) -> Pair {
         m.p.inputs.valve_command = m.c.outputs.valve_command;
         m.p.inputs.speed_command = m.c.outputs.motor_speed_command;
         m.p.calculate_values(t);
-        m.c.do_step(t, TS).unwrap();
+        // nothing set since calculate_values: the step takes its evaluation, as the export
+        // layer's step does (and the system's)
+        m.c.do_step_current(t, TS, true).unwrap();
         m.p.do_step(t, TS).unwrap();
     }
     m
