@@ -118,6 +118,11 @@ pub struct Plant {
     /// (derived: not serialized; [`Self::arm_now`] builds them again when those differ).
     #[serde(skip)]
     arm_memo: Option<Arm>,
+    /// The pose the outputs were last computed at (derived: not serialized): the next step's
+    /// first stage evaluates the same state, so its two `sin_cos` are taken from here when
+    /// the angles have the same bits.
+    #[serde(skip)]
+    outputs_pose: Option<Pose>,
     pub out: Outputs,
     /// Tolerance the master asked for in setupExperiment, if any.
     master_tolerance: Option<f64>,
@@ -407,6 +412,7 @@ impl Plant {
             jacobian: JacobianMemo::default(),
             factors: Factors::default(),
             arm_memo: None,
+            outputs_pose: None,
             out: Outputs::default(),
             master_tolerance: None,
             supply_energy_start: 0.0,
@@ -499,6 +505,7 @@ impl Plant {
         let u = self.inputs.clamped(&self.params);
         let arm = Self::arm_now(&mut self.arm_memo, &self.params);
         let pose = Pose::new([self.y[idx::Q[0]], self.y[idx::Q[1]]]);
+        self.outputs_pose = Some(pose);
         self.out = evaluate_at(&self.params, arm, &u, &self.y, &pose, &mut dy);
         // Outputs only, so not in the derivative function.
         let qd = self.out.angular_velocity;
@@ -579,8 +586,14 @@ impl Plant {
             h_max: p.max_step,
             h_min: H_MIN,
         };
+        let start = self.outputs_pose;
         let f = |y: &[f64; N], dy: &mut [f64; N]| {
-            evaluate(p, arm, &u, y, dy);
+            let q = [y[idx::Q[0]], y[idx::Q[1]]];
+            let pose = match start {
+                Some(s) if s.q.map(f64::to_bits) == q.map(f64::to_bits) => s,
+                _ => Pose::new(q),
+            };
+            evaluate_at(p, arm, &u, y, &pose, dy);
         };
         match p.method {
             Method::Dopri5 => self
