@@ -24,10 +24,11 @@ use crate::fpvc;
 use crate::kinematics::JointKinematics;
 use crate::load_estimate::{self, LoadEstimate};
 use crate::load_prediction::{cylinder_forces, HAND_FORCE_LIMIT};
-use crate::memo::{force_key, prediction_key, Memos};
+use crate::memo::Memos;
 use crate::params::{Mode, Params, PiGains, JOINTS};
 use crate::pending::Pending;
 use crate::pressure_rate::PressureRate;
+use arm_model::{Body, Pose};
 use fmi_export::CoSimModel;
 use model_description::{Kind, ModelInfo, Variable};
 use serde::{Deserialize, Serialize};
@@ -102,7 +103,7 @@ pub struct Controller {
     /// The demand the filters were fed at the last sample (the ramp of a long step starts
     /// there), rad.
     filter_input: [f64; 2],
-    /// Memos of what the pending evaluation and the next step's first share (memo.rs).
+    /// Memos of what the control law computes from parameters only (memo.rs).
     #[serde(skip)]
     memos: Memos,
     /// The evaluation calculate_values made of the pending instant (pending.rs).
@@ -282,13 +283,10 @@ impl Controller {
         ];
         // The feedback error is taken against the raw demand (what tracking is judged
         // against); the feed-forward comes from the filtered one.
-        let key = [compared[0], compared[1], measured[0], measured[1]];
-        let errors = self.memos.errors.get(key, || {
-            [
-                k[0].position(compared[0]) - k[0].position(measured[0]),
-                k[1].position(compared[1]) - k[1].position(measured[1]),
-            ]
-        });
+        let errors = [
+            k[0].position(compared[0]) - k[0].position(measured[0]),
+            k[1].position(compared[1]) - k[1].position(measured[1]),
+        ];
         let h = &p.hydraulics;
         let le = &p.load_estimate;
         // With the estimate on, the prediction allows for the estimated force too, and the
@@ -315,25 +313,23 @@ impl Controller {
         } else {
             (p.arm, hand_force, None)
         };
-        let key = force_key(
-            &predicted_arm,
+        // one pose for the levers and the dynamics (two sin_cos; angle sums for the rest)
+        let pose = Pose::new(q);
+        let dxp_dq = [k[0].dxp_dq_at(pose.joint[0]), k[1].dxp_dq_at(pose.joint[1])];
+        let body = self
+            .memos
+            .body
+            .get([predicted_arm.eps_m1], || Body::new(predicted_arm))
+            .with_params(predicted_arm);
+        let force = cylinder_forces(
+            &body,
             h.cylinder_damping,
-            [q, qd, qdd],
+            &pose,
+            qd,
+            qdd,
+            dxp_dq,
             predicted_hand_force,
         );
-        let (dxp_dq, force) = self.memos.forces.get(key, || {
-            let dxp_dq = [k[0].dxp_dq(q[0]), k[1].dxp_dq(q[1])];
-            let force = cylinder_forces(
-                &predicted_arm,
-                h.cylinder_damping,
-                q,
-                qd,
-                qdd,
-                dxp_dq,
-                predicted_hand_force,
-            );
-            (dxp_dq, force)
-        });
         let v = [dxp_dq[0] * qd[0], dxp_dq[1] * qd[1]];
         let gains = p.gains();
 
@@ -369,17 +365,15 @@ impl Controller {
                     },
                 ];
                 let (acts, pressures) = (h.actuators(), h.pressures());
-                let limits = [
+                let pred = feedforward::predict(
+                    &acts,
+                    &pressures,
+                    &demands,
                     p.supply_pressure_floor,
                     p.supply_pressure_margin,
                     p.rest_speed,
                     p.supply_pressure_max,
-                ];
-                let key = prediction_key(&acts, &pressures, &demands, limits);
-                let pred = self.memos.prediction.get(key, || {
-                    let [floor, margin, rest, ceiling] = limits;
-                    feedforward::predict(&acts, &pressures, &demands, floor, margin, rest, ceiling)
-                });
+                );
                 let ps = pred.supply_pressure;
                 let (ts, tau) = (p.sample_period, p.supply_pressure_rate_time_constant);
                 let decay = self
@@ -434,8 +428,16 @@ impl Controller {
 
     /// Process the pending sample instant, sample `j` of the `n` in this step whose filter
     /// ramps start at `ramp_start`: outputs, then advance every state by Ts.
-    fn sample(&mut self, j: u64, n: u64, ramp_start: [f64; 2], kept: Option<Evaluation>) {
-        let ev = kept.unwrap_or_else(|| self.evaluate(self.next_sample_time()));
+    /// With `kept`, the evaluation calculate_values kept of it, if any, read in place.
+    fn sample(&mut self, j: u64, n: u64, ramp_start: [f64; 2], kept: bool) {
+        let fresh;
+        let ev = match self.pending.get(self.next_sample).filter(|_| kept) {
+            Some(e) => e,
+            None => {
+                fresh = self.evaluate(self.next_sample_time());
+                &fresh
+            }
+        };
         self.outputs = ev.outputs;
         let ts = self.params.sample_period;
         let f = self.params.filter_frequency;
@@ -604,10 +606,10 @@ impl Controller {
         }
         let n = self.samples_before(end);
         let ramp_start = self.filter_input;
-        let mut kept = self.pending.take(self.next_sample).filter(|_| current);
         for j in 0..n {
-            self.sample(j, n, ramp_start, kept.take());
+            self.sample(j, n, ramp_start, current && j == 0);
         }
+        self.pending.clear();
         if end_values && (end - self.next_sample_time()).abs() <= tol {
             self.outputs = self.evaluate(end).outputs;
         }

@@ -118,6 +118,11 @@ pub struct Plant {
     /// (derived: not serialized; [`Self::arm_now`] builds them again when those differ).
     #[serde(skip)]
     arm_memo: Option<Arm>,
+    /// The pose the outputs were last computed at (derived: not serialized): the next step's
+    /// first stage evaluates the same state, so its two `sin_cos` are taken from here when
+    /// the angles have the same bits.
+    #[serde(skip)]
+    outputs_pose: Option<Pose>,
     pub out: Outputs,
     /// Tolerance the master asked for in setupExperiment, if any.
     master_tolerance: Option<f64>,
@@ -407,6 +412,7 @@ impl Plant {
             jacobian: JacobianMemo::default(),
             factors: Factors::default(),
             arm_memo: None,
+            outputs_pose: None,
             out: Outputs::default(),
             master_tolerance: None,
             supply_energy_start: 0.0,
@@ -422,19 +428,18 @@ impl Plant {
     }
 
     /// [`Self::arm`], kept between steps: building it takes three `sin_cos`, comparing the
-    /// parameters it was built from a few dozen instructions (a parameter may be set
-    /// between any two steps).
-    fn arm_now(&mut self) -> Arm {
-        let p = &self.params;
-        let mounts = [p.cylinders[0].mount, p.cylinders[1].mount];
-        match self.arm_memo {
-            Some(a) if a.body == p.arm && a.mounts == mounts => a,
-            _ => {
-                let a = self.arm();
-                self.arm_memo = Some(a);
-                a
-            }
+    /// parameters it was built from about 100 instructions (a parameter may be set between
+    /// any two steps; a key of their bits, compared branch-free, took longer to build).
+    /// Borrowed, not copied (the arm is about 60 numbers), and a function of the two fields
+    /// so that the step can borrow the others beside it.
+    fn arm_now<'a>(memo: &'a mut Option<Arm>, p: &Params) -> &'a Arm {
+        let [c0, c1] = &p.cylinders;
+        let fresh = matches!(memo, Some(a)
+            if a.body == p.arm && a.mounts[0] == c0.mount && a.mounts[1] == c1.mount);
+        if !fresh {
+            *memo = None;
         }
+        memo.get_or_insert_with(|| Arm::new(p.arm, [c0.mount, c1.mount]))
     }
 
     /// Relative tolerance in use: the parameter (0 = the method's own), tightened by the
@@ -498,9 +503,10 @@ impl Plant {
     pub fn update_outputs(&mut self) {
         let mut dy = [0.0; N];
         let u = self.inputs.clamped(&self.params);
-        let arm = self.arm_now();
+        let arm = Self::arm_now(&mut self.arm_memo, &self.params);
         let pose = Pose::new([self.y[idx::Q[0]], self.y[idx::Q[1]]]);
-        self.out = evaluate_at(&self.params, &arm, &u, &self.y, &pose, &mut dy);
+        self.outputs_pose = Some(pose);
+        self.out = evaluate_at(&self.params, arm, &u, &self.y, &pose, &mut dy);
         // Outputs only, so not in the derivative function.
         let qd = self.out.angular_velocity;
         self.out.hand_position = arm.body.hand_position_at(&pose);
@@ -569,8 +575,8 @@ impl Plant {
                 "communication step must be positive and finite, got {h}"
             ));
         }
-        let arm = self.arm_now();
         let rtol = self.rtol();
+        let arm = Self::arm_now(&mut self.arm_memo, &self.params);
         // the parameters borrowed beside the state, not copied (a kilobyte per step)
         let p = &self.params;
         let u = self.inputs.clamped(p);
@@ -580,8 +586,14 @@ impl Plant {
             h_max: p.max_step,
             h_min: H_MIN,
         };
+        let start = self.outputs_pose;
         let f = |y: &[f64; N], dy: &mut [f64; N]| {
-            evaluate(p, &arm, &u, y, dy);
+            let q = [y[idx::Q[0]], y[idx::Q[1]]];
+            let pose = match start {
+                Some(s) if s.q.map(f64::to_bits) == q.map(f64::to_bits) => s,
+                _ => Pose::new(q),
+            };
+            evaluate_at(p, arm, &u, y, &pose, dy);
         };
         match p.method {
             Method::Dopri5 => self
@@ -592,7 +604,7 @@ impl Plant {
                 h,
                 &tol,
                 f,
-                &mut StiffSolver::new(p, &arm, &u, &mut self.jacobian, &mut self.factors),
+                &mut StiffSolver::new(p, arm, &u, &mut self.jacobian, &mut self.factors),
                 |y| project(p, y),
             )?,
         }
