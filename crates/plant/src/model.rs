@@ -1,5 +1,8 @@
 //! The plant: its state vector, the derivative function that couples the components, and
-//! the co-simulation trait.
+//! its step; the co-simulation trait on top of it is in [`cosim`].
+
+mod cosim;
+mod validity;
 
 use crate::arm::{Arm, Loads};
 use crate::cylinder::pressure_rate;
@@ -261,60 +264,6 @@ fn evaluate_at(
     o.relief_flow = q_relief;
     o.powers = pw;
     o
-}
-
-/// Largest pressure a restored state may hold, Pa (10 kbar: far above any relief setting,
-/// far below where `p^2` in the stored energy overflows).
-const P_MAX: f64 = 1e9;
-/// Largest joint rate and energy integral a restored state may hold.
-const QD_MAX: f64 = 1e3;
-const E_MAX: f64 = 1e30;
-
-impl Plant {
-    /// Every parameter within its declaration, and the rules between them.
-    pub fn check_parameters(&self) -> Result<(), String> {
-        use fmi_export::CoSimModel;
-        model_description::check_parameters(Self::variables(), Self::info().enumerations, self)?;
-        self.check_relations()
-    }
-
-    /// The rules between parameters: [`crate::params::RULES`] and the geometry's
-    /// ([`crate::params::Params::check_geometry`]).
-    pub fn check_relations(&self) -> Result<(), String> {
-        use fmi_export::CoSimModel;
-        model_description::check_rules(Self::variables(), self, crate::params::RULES)?;
-        self.params.check_geometry()
-    }
-
-    /// A restored state must be one the integrator can leave in range: what `project`
-    /// enforces after every step, plus bounds it does not need to enforce (pressures, joint
-    /// angles and rates, energy integrals), whose overflow fuzzed states reached
-    /// (`energy.stored = inf`, then NaN).
-    pub fn check_physical(&self) -> Result<(), String> {
-        use idx::*;
-        let mut y = self.y;
-        if project(&self.params, &mut y) {
-            return Err(
-                "the state vector is outside its physical range (spools, pressures, motor)".into(),
-            );
-        }
-        let pressures = [PA[0], PB[0], PA[1], PB[1], PS];
-        if pressures.iter().any(|&i| self.y[i] > P_MAX) {
-            return Err(format!("a pressure in the state exceeds {P_MAX} Pa"));
-        }
-        if Q.iter()
-            .any(|&i| self.y[i].abs() > 2.0 * std::f64::consts::PI)
-        {
-            return Err("a joint angle in the state is beyond one turn".into());
-        }
-        if QD.iter().any(|&i| self.y[i].abs() > QD_MAX) {
-            return Err(format!("a joint rate in the state exceeds {QD_MAX} rad/s"));
-        }
-        if self.y[E..].iter().any(|e| e.abs() > E_MAX) {
-            return Err(format!("an energy integral in the state exceeds {E_MAX} J"));
-        }
-        Ok(())
-    }
 }
 
 /// Puts a state back into its physical range; true if anything changed.
@@ -615,89 +564,5 @@ impl Plant {
 impl Default for Plant {
     fn default() -> Self {
         Plant::with_params(Params::default())
-    }
-}
-
-impl fmi_export::CoSimModel for Plant {
-    fn info() -> &'static model_description::ModelInfo {
-        &crate::variables::INFO
-    }
-
-    fn variables() -> &'static [model_description::Variable<Self>] {
-        crate::variables::table()
-    }
-
-    fn guid() -> &'static str {
-        static GUID: std::sync::OnceLock<String> = std::sync::OnceLock::new();
-        GUID.get_or_init(|| model_description::guid(Self::info(), Self::variables()))
-    }
-
-    fn new() -> Self {
-        Plant::default()
-    }
-
-    fn setup_experiment(&mut self, _start_time: f64, tolerance: Option<f64>) {
-        self.master_tolerance = tolerance;
-    }
-
-    fn exit_initialization(&mut self, _start_time: f64) -> Result<(), String> {
-        self.check_parameters()?;
-        self.initialise()?;
-        self.initialised = true;
-        Ok(())
-    }
-
-    fn calculate_values(&mut self, _time: f64) {
-        if self.initialised {
-            self.update_outputs();
-        } else {
-            // Before initialisation ends the outputs follow the parameters set so far; while
-            // these are invalid the last outputs stay (exit_initialization reports why).
-            let _ = self.initialise();
-        }
-    }
-
-    /// A deserialized state must hold only finite numbers and valid parameters, else the
-    /// integrator would step from nonsense (found by fuzzing fmi2DeSerializeFMUstate).
-    fn check_state(&self) -> Result<(), String> {
-        // Parameters first, so that a bad one is named by its FMI name, not its field path.
-        self.check_parameters()?;
-        fmi_export::finite::all_finite(self)?;
-        self.check_physical()
-    }
-
-    fn do_step(&mut self, _t: f64, h: f64) -> Result<(), String> {
-        self.advance(h)
-    }
-
-    /// The step needs no outputs (it reads the state and the inputs only), and the outputs
-    /// at its end are left to calculate_values at the next get: one evaluation of them per
-    /// communication step, from the inputs as they are when read, instead of one before the
-    /// step (from the inputs just set, never read) and one after it.
-    const STEP_DEFERS_VALUES: bool = true;
-
-    fn do_step_current(&mut self, _t: f64, h: f64, _current: bool) -> Result<(), String> {
-        self.integrate(h)
-    }
-
-    fn step_warnings(&self, _h: f64) -> u32 {
-        let w = self.inputs.speed_command;
-        if (0.0..=self.params.motor.speed_max).contains(&w) {
-            0
-        } else {
-            WARN_SPEED_CLAMPED
-        }
-    }
-
-    fn warning_text(&self, _bit: u32) -> String {
-        use model_description::Number;
-        let w = self.inputs.speed_command;
-        format!(
-            "motor.speed_command = {} rad/s is outside 0..motor.speed_max = {} rad/s: the \
-             drive follows {} rad/s (clamped). Said once per instance.",
-            Number(w),
-            Number(self.params.motor.speed_max),
-            Number(self.params.motor.clamp_command(w))
-        )
     }
 }

@@ -1,0 +1,59 @@
+//! What a valid plant is: parameters within their declarations and the rules between them,
+//! and a state (restored by fmi2SetFMUstate or fmi2DeSerializeFMUstate) the integrator can
+//! step from.
+
+use super::{idx, project, Plant};
+
+/// Largest pressure a restored state may hold, Pa (10 kbar: far above any relief setting,
+/// far below where `p^2` in the stored energy overflows).
+const P_MAX: f64 = 1e9;
+/// Largest joint rate and energy integral a restored state may hold.
+const QD_MAX: f64 = 1e3;
+const E_MAX: f64 = 1e30;
+
+impl Plant {
+    /// Every parameter within its declaration, and the rules between them.
+    pub fn check_parameters(&self) -> Result<(), String> {
+        use fmi_export::CoSimModel;
+        model_description::check_parameters(Self::variables(), Self::info().enumerations, self)?;
+        self.check_relations()
+    }
+
+    /// The rules between parameters: [`crate::params::RULES`] and the geometry's
+    /// ([`crate::params::Params::check_geometry`]).
+    pub fn check_relations(&self) -> Result<(), String> {
+        use fmi_export::CoSimModel;
+        model_description::check_rules(Self::variables(), self, crate::params::RULES)?;
+        self.params.check_geometry()
+    }
+
+    /// A restored state must be one the integrator can leave in range: what `project`
+    /// enforces after every step, plus bounds it does not need to enforce (pressures, joint
+    /// angles and rates, energy integrals), whose overflow fuzzed states reached
+    /// (`energy.stored = inf`, then NaN).
+    pub fn check_physical(&self) -> Result<(), String> {
+        use idx::*;
+        let mut y = self.y;
+        if project(&self.params, &mut y) {
+            return Err(
+                "the state vector is outside its physical range (spools, pressures, motor)".into(),
+            );
+        }
+        let pressures = [PA[0], PB[0], PA[1], PB[1], PS];
+        if pressures.iter().any(|&i| self.y[i] > P_MAX) {
+            return Err(format!("a pressure in the state exceeds {P_MAX} Pa"));
+        }
+        if Q.iter()
+            .any(|&i| self.y[i].abs() > 2.0 * std::f64::consts::PI)
+        {
+            return Err("a joint angle in the state is beyond one turn".into());
+        }
+        if QD.iter().any(|&i| self.y[i].abs() > QD_MAX) {
+            return Err(format!("a joint rate in the state exceeds {QD_MAX} rad/s"));
+        }
+        if self.y[E..].iter().any(|e| e.abs() > E_MAX) {
+            return Err(format!("an energy integral in the state exceeds {E_MAX} J"));
+        }
+        Ok(())
+    }
+}
