@@ -408,7 +408,7 @@ pub fn main_with(cli: Cli) -> Result<()> {
                 Some(Ok(rt)) => rt.rest(),
                 _ => std::time::Duration::ZERO,
             };
-            let rows = crate::bench::run(&fmus, rest)?;
+            let rows = crate::bench::run(&fmus, &paper::scenarios(), rest)?;
             let scheduling = match &rt {
                 Some(Ok(rt)) => rt.describe(),
                 Some(Err(why)) => format!("normal ({why})"),

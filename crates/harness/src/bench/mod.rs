@@ -166,13 +166,14 @@ fn campaign(
     Ok(all)
 }
 
-/// Runs the campaign once per solver on one thread, and again recording every
-/// [`RECORD_EVERY`]-th point for the master's cost; `rest` before each run (zero: none).
-pub fn run(fmus: &Fmus, rest: Duration) -> Result<Vec<BenchRow>> {
+/// Runs `scenarios` (the bench: the paper's, [`paper::scenarios`]) once per solver on one
+/// thread, and again recording every [`RECORD_EVERY`]-th point for the master's cost;
+/// `rest` before each run (zero: none).
+pub fn run(fmus: &Fmus, scenarios: &[Scenario], rest: Duration) -> Result<Vec<BenchRow>> {
     solvers(&fmus.plant.description)
         .into_iter()
         .map(|solver| {
-            let mut scenarios = paper::scenarios();
+            let mut scenarios = scenarios.to_vec();
             for s in &mut scenarios {
                 for (k, v) in &solver.params {
                     s.plant.insert(k.clone(), *v);

@@ -1,0 +1,66 @@
+//! `harness bench`'s measurement (`bench::run`) on two short runs: one row per plant solver,
+//! the default marked once, every figure finite and in the order it measures; with a rest
+//! before each run (`--realtime`'s pause for the kernel's throttle), the rests are left out
+//! of the real-time factor. Needs the packaged FMUs (`cargo xtask fmu`).
+
+use harness::bench;
+use harness::cosim::{default_fmu_dir, Fmus};
+use harness::paper;
+use harness::scenario::Mode;
+use std::time::Duration;
+
+#[test]
+fn one_row_per_solver_and_the_rests_not_counted() {
+    let f = Fmus::load(&default_fmu_dir())
+        .unwrap_or_else(|e| panic!("{e}\n(build the FMUs with `cargo xtask fmu`)"));
+    let short = |mode| {
+        let mut s = paper::sine_test(3, mode);
+        s.duration = 0.5;
+        s.startup = Some(0.1);
+        s
+    };
+    let rest = Duration::from_millis(50);
+    let rows = bench::run(&f, &[short(Mode::Vpvc), short(Mode::Fpvc)], rest).unwrap();
+    assert_eq!(rows.len(), bench::METHODS.len());
+    let defaults = rows
+        .iter()
+        .filter(|r| r.solver.ends_with("(default)"))
+        .count();
+    assert_eq!(
+        defaults,
+        1,
+        "{:?}",
+        rows.iter().map(|r| &r.solver).collect::<Vec<_>>()
+    );
+    for r in &rows {
+        // 1 s simulated per campaign in two runs: with their two 50 ms rests counted, the
+        // factor could not exceed 10.
+        assert!(
+            r.real_time_factor > 20.0,
+            "{}: {}",
+            r.solver,
+            r.real_time_factor
+        );
+        for (name, us) in [
+            ("plant", r.plant_us_per_step),
+            ("controller", r.controller_us_per_step),
+            ("master", r.master_us_per_step),
+            ("master sparse", r.master_us_per_step_sparse),
+        ] {
+            assert!(us.is_finite() && us > 0.0, "{}: {name} {us} us", r.solver);
+        }
+        // The master's own part is what is left of its work less the get/set calls.
+        assert!(
+            r.master_own_us_per_step_sparse < r.master_us_per_step_sparse,
+            "{}: own {} of {} us",
+            r.solver,
+            r.master_own_us_per_step_sparse,
+            r.master_us_per_step_sparse
+        );
+        for p in [r.plant, r.controller] {
+            assert!(p.p50_us <= p.p99_us && p.p99_us <= p.p99_9_us && p.p99_9_us <= p.max_us);
+        }
+    }
+    let table = bench::table(&rows);
+    assert_eq!(table.lines().count(), 2 + rows.len(), "{table}");
+}
