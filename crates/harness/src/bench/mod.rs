@@ -24,7 +24,7 @@ pub mod realtime;
 use crate::cosim::{clock, Fmus, Percentiles, StepTiming};
 use crate::error::Result;
 use crate::fmu::ModelDescription;
-use crate::paper::{self, run_many_with, Campaign, CampaignOptions};
+use crate::paper::{run_many_with, Campaign, CampaignOptions};
 use crate::report;
 use crate::scenario::Scenario;
 use std::fmt::Write;
@@ -166,7 +166,7 @@ fn campaign(
     Ok(all)
 }
 
-/// Runs `scenarios` (the bench: the paper's, [`paper::scenarios`]) once per solver on one
+/// Runs `scenarios` (the bench: the paper's, [`crate::paper::scenarios`]) once per solver on one
 /// thread, and again recording every [`RECORD_EVERY`]-th point for the master's cost;
 /// `rest` before each run (zero: none).
 pub fn run(fmus: &Fmus, scenarios: &[Scenario], rest: Duration) -> Result<Vec<BenchRow>> {
