@@ -70,24 +70,18 @@ mod tests {
         let d = [0.0437, -0.0447];
         // v = d qd = [0.1, -0.2] m/s.
         let qd = [0.1 / d[0], -0.2 / d[1]];
-        let a = cylinder_forces(
-            &Body::new(arm),
-            0.0,
-            &Pose::new(q),
-            qd,
-            [0.0; 2],
-            d,
-            [0.0; 2],
-        );
-        let b = cylinder_forces(
-            &Body::new(arm),
-            2500.0,
-            &Pose::new(q),
-            qd,
-            [0.0; 2],
-            d,
-            [0.0; 2],
-        );
+        let forces = |kf| {
+            cylinder_forces(
+                &Body::new(arm),
+                kf,
+                &Pose::new(q),
+                qd,
+                [0.0; 2],
+                d,
+                [0.0; 2],
+            )
+        };
+        let (a, b) = (forces(0.0), forces(2500.0));
         assert!((b[0] - a[0] - 250.0).abs() < 1e-9 && (b[1] - a[1] + 500.0).abs() < 1e-9);
     }
 
