@@ -1,8 +1,8 @@
 //! `cargo xtask fuzz [--seconds N] [--target NAME]`: the libFuzzer targets of fuzz/, each
 //! for a bounded time, on stable Rust (`cargo fuzz --sanitizer none`).
 //!
-//! The committed seeds (fuzz/corpus/<target>) are read, never written: what the fuzzer
-//! finds goes to fuzz/target/corpus/<target> (gitignored), crashes to fuzz/artifacts/.
+//! The committed seeds (`fuzz/corpus/<target>`) are read, never written: what the fuzzer
+//! finds goes to `fuzz/target/corpus/<target>` (gitignored), crashes to fuzz/artifacts/.
 
 use crate::{ensure_libclang, root, run, Result};
 use std::fs;

@@ -10,7 +10,7 @@
 //!   (it is `<joint>.angle_start`), and the controller is initialised first, with it as its
 //!   measured angle: its filter starts at rest on the demand.
 //! - The demands drive the controller's `<joint>.angle_demand` and are recorded as
-//!   `demand.<joint>.angle` [rad].
+//!   `demand.<joint>.angle` (rad).
 //! - The controller's optional measured pressures ([`MEASURED_PRESSURES`]) take the plant's
 //!   outputs of those names; at the controller's initialisation, which does not read them,
 //!   they are 0 Pa, so it is still initialised first.

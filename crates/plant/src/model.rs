@@ -1,5 +1,6 @@
 //! The plant: its state vector, the derivative function that couples the components, and
-//! its step; the co-simulation trait on top of it is in [`cosim`].
+//! its step; the co-simulation trait on top of it is in `model/cosim.rs`, the checks of
+//! parameters and restored states in `model/validity.rs`.
 
 mod cosim;
 mod validity;

@@ -12,7 +12,7 @@ impl Controller {
     /// |acceleration| <= 0.62 span wc^2; 2 span wc and 2 span wc^2 with wc at the declared
     /// maximum of `demand_filter.bandwidth`, which is tunable: a state saved before it was
     /// tuned down still restores), integrators beyond their limit, the dPS/dt memory beyond
-    /// its bound ([`PressureRate::check`]), a filter input outside the joint range.
+    /// its bound ([`crate::pressure_rate::PressureRate::check`]), a filter input outside the joint range.
     pub fn check_reachable(&self) -> Result<(), String> {
         let wc = 2.0 * std::f64::consts::PI * max_filter_frequency();
         for ((f, k), joint) in self.filters.iter().zip(&self.kinematics).zip(JOINTS) {
@@ -51,7 +51,7 @@ impl Controller {
 
     /// Every parameter within its declaration (the FMI layer refuses other values; this
     /// guards direct users of the rlib and restored states), the rules between them
-    /// ([`crate::params::RULES`]), and the mountings ([`Params::check_arm_model`]).
+    /// ([`crate::params::RULES`]), and the mountings ([`crate::params::Params::check_arm_model`]).
     pub fn check_parameters(&self) -> Result<(), String> {
         model_description::check_parameters(Self::variables(), INFO.enumerations, self)
             .map_err(|e| format!("parameter {e}"))?;

@@ -134,7 +134,7 @@ fn bar(n: usize) -> indicatif::ProgressBar {
 }
 
 /// Runs the selected runs of `sweep` not yet in `out/sweep.csv`, appending each to it, then
-/// rewrites the table in plan order with the savings. Plots and report: [`super::report`].
+/// rewrites the table in plan order with the savings. Plots and report: [`super::finish`].
 pub fn run(sweep: &Sweep, fmus: &Fmus, out: &Path, opts: &SweepOptions) -> Result<SweepOutcome> {
     sweep.check(fmus)?;
     let runs = plan(sweep, fmus)?;

@@ -33,7 +33,7 @@ impl Value {
 }
 
 /// What kind of value a sweep file gives a parameter, checked against its declared type by
-/// [`Sweep::check`].
+/// [`super::spec::Sweep::check`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Kind {
     /// `true` / `false`: a Boolean parameter only.
