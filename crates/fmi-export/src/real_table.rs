@@ -33,6 +33,9 @@ pub struct RealTable<M> {
     get: Vec<Option<RealGet<M>>>,
     /// Per value reference: the set of a settable Real with a setter, else None.
     set: Vec<Option<RealSet<M>>>,
+    /// Per value reference: a Real whose getter reads the state and parameters only
+    /// ([`model_description::RealVar::from_state`]).
+    from_state: Vec<bool>,
 }
 
 impl<M> RealTable<M> {
@@ -57,7 +60,23 @@ impl<M> RealTable<M> {
                 _ => None,
             })
             .collect();
-        RealTable { get, set }
+        let from_state = vars
+            .iter()
+            .map(|v| matches!(&v.kind, Kind::Real(r) if r.from_state))
+            .collect();
+        RealTable {
+            get,
+            set,
+            from_state,
+        }
+    }
+
+    /// Every one of `vrs` is a Real read from the state
+    /// ([`model_description::RealVar::from_state`]); false for an unknown one.
+    #[inline]
+    pub fn all_from_state(&self, vrs: &[u32]) -> bool {
+        vrs.iter()
+            .all(|&r| self.from_state.get(r as usize).copied().unwrap_or(false))
     }
 
     /// The getter of Real `vr`, None if `vr` is unknown or not a Real.

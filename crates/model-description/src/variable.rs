@@ -75,6 +75,10 @@ pub struct RealVar<M> {
     /// For an input that interpolates (fmi2SetRealInputDerivatives): sets its derivative of
     /// the given order, or refuses it with a reason.
     pub set_derivative: Option<SetDerivative<M>>,
+    /// Its getter reads the model's state and parameters only, never what
+    /// `calculate_values` computes: once initialised, a get of such variables alone needs
+    /// no calculate_values (a plant's states that a controller reads at every step).
+    pub from_state: bool,
 }
 
 /// Sets the derivative of order `order` (>= 1) of an input.
@@ -148,6 +152,7 @@ impl<M> Variable<M> {
                 max: None,
                 nominal: None,
                 set_derivative: None,
+                from_state: false,
             }),
             depends_on: None,
         }
@@ -263,6 +268,14 @@ impl<M> Variable<M> {
         match &mut self.kind {
             Kind::Real(r) => r.set = Some(f),
             _ => panic!("{}: set_real on a non-Real variable", self.name),
+        }
+        self
+    }
+    /// The getter reads the state and parameters only ([`RealVar::from_state`]).
+    pub fn from_state(mut self) -> Self {
+        match &mut self.kind {
+            Kind::Real(r) => r.from_state = true,
+            _ => panic!("{}: from_state on a non-Real variable", self.name),
         }
         self
     }

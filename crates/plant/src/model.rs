@@ -392,6 +392,13 @@ impl Plant {
         memo.get_or_insert_with(|| Arm::new(p.arm, [c0.mount, c1.mount]))
     }
 
+    /// The pressure of state `i` (a chamber's or the supply's) as the outputs give it: held at
+    /// the floor, as the flows see it. The outputs read from the state (`from_state` in
+    /// variables.rs) take it so, without the right-hand side.
+    pub fn pressure(&self, i: usize) -> f64 {
+        self.y[i].max(self.params.pressure_floor)
+    }
+
     /// Relative tolerance in use: the parameter (0 = the method's own), tightened by the
     /// master's if it asked.
     pub fn rtol(&self) -> f64 {

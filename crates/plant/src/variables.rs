@@ -7,7 +7,7 @@
 //! `Params::DEFAULT`.
 
 use crate::integrator::{Method, METHOD_ITEMS};
-use crate::model::Plant;
+use crate::model::{idx, Plant};
 use crate::params::Params;
 use model_description::{
     field, starts_from, DefaultExperiment, EnumerationType, ModelInfo, Variable,
@@ -70,37 +70,37 @@ fn declare() -> Vec<V> {
             .unit("rad/s", Some("rpm")).access(field!(m.inputs.speed_command)),
         // ---- outputs of interface.md --------------------------------------------------------
         output("shoulder.angle", "Shoulder joint angle (0 = hanging straight down)")
-            .unit("rad", Some("deg")).get_real(|m| m.out.angle[0]),
+            .unit("rad", Some("deg")).get_real(|m| m.y[idx::Q[0]]).from_state(),
         output("elbow.angle", "Elbow joint angle (forearm absolute angle = shoulder + elbow)")
-            .unit("rad", Some("deg")).get_real(|m| m.out.angle[1]),
+            .unit("rad", Some("deg")).get_real(|m| m.y[idx::Q[1]]).from_state(),
         output("shoulder.angular_velocity", "Shoulder joint angular velocity")
-            .unit("rad/s", Some("deg/s")).get_real(|m| m.out.angular_velocity[0]),
+            .unit("rad/s", Some("deg/s")).get_real(|m| m.y[idx::QD[0]]).from_state(),
         output("elbow.angular_velocity", "Elbow joint angular velocity")
-            .unit("rad/s", Some("deg/s")).get_real(|m| m.out.angular_velocity[1]),
+            .unit("rad/s", Some("deg/s")).get_real(|m| m.y[idx::QD[1]]).from_state(),
         output("shoulder.cylinder_position", "Shoulder cylinder rod extension, 0..stroke (slightly outside while an end stop is pressed)")
             .unit("m", Some("mm")).get_real(|m| m.out.cylinder_position[0]),
         output("elbow.cylinder_position", "Elbow cylinder rod extension, 0..stroke (slightly outside while an end stop is pressed)")
             .unit("m", Some("mm")).get_real(|m| m.out.cylinder_position[1]),
         output("shoulder.spool_position", "Shoulder valve actual spool position, -1..1")
-            .unit("1", None).get_real(|m| m.out.spool_position[0]),
+            .unit("1", None).get_real(|m| m.y[idx::X[0]]).from_state(),
         output("elbow.spool_position", "Elbow valve actual spool position, -1..1")
-            .unit("1", None).get_real(|m| m.out.spool_position[1]),
+            .unit("1", None).get_real(|m| m.y[idx::X[1]]).from_state(),
         output("shoulder.pressure_a", "Shoulder cylinder piston-side (A) chamber pressure, gauge")
-            .unit("Pa", Some("bar")).get_real(|m| m.out.pressure_a[0]),
+            .unit("Pa", Some("bar")).get_real(|m| m.pressure(idx::PA[0])).from_state(),
         output("shoulder.pressure_b", "Shoulder cylinder rod-side (B) chamber pressure, gauge")
-            .unit("Pa", Some("bar")).get_real(|m| m.out.pressure_b[0]),
+            .unit("Pa", Some("bar")).get_real(|m| m.pressure(idx::PB[0])).from_state(),
         output("elbow.pressure_a", "Elbow cylinder piston-side (A) chamber pressure, gauge")
-            .unit("Pa", Some("bar")).get_real(|m| m.out.pressure_a[1]),
+            .unit("Pa", Some("bar")).get_real(|m| m.pressure(idx::PA[1])).from_state(),
         output("elbow.pressure_b", "Elbow cylinder rod-side (B) chamber pressure, gauge")
-            .unit("Pa", Some("bar")).get_real(|m| m.out.pressure_b[1]),
+            .unit("Pa", Some("bar")).get_real(|m| m.pressure(idx::PB[1])).from_state(),
         output("shoulder.force", "Shoulder hydraulic force pa*Ap - pb*Ar (positive pushes out)")
             .unit("N", None).get_real(|m| m.out.force[0]),
         output("elbow.force", "Elbow hydraulic force pa*Ap - pb*Ar (positive pushes out)")
             .unit("N", None).get_real(|m| m.out.force[1]),
         output("supply_pressure", "Supply pressure PS at the valves, gauge")
-            .unit("Pa", Some("bar")).get_real(|m| m.out.supply_pressure),
+            .unit("Pa", Some("bar")).get_real(|m| m.pressure(idx::PS)).from_state(),
         output("motor.speed", "Servomotor (and pump) speed")
-            .unit("rad/s", Some("rpm")).get_real(|m| m.out.motor_speed),
+            .unit("rad/s", Some("rpm")).get_real(|m| m.y[idx::W]).from_state(),
         output("hydraulic_power", "The paper's metric: supply pressure times the actuators' flows from their motion (Ap*v extending, Ar*|v| retracting), no leakage")
             .unit("W", None).get_real(|m| m.out.powers.hydraulic),
         output("hydraulic_energy", "Integral of hydraulic_power since the start")

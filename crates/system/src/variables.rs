@@ -143,6 +143,8 @@ fn exposed<P: Part>(
             max: r.max,
             nominal: r.nominal,
             set_derivative: None,
+            // The system's getters read its components after its exchange.
+            from_state: false,
         }),
         Kind::Integer(x) => Kind::Integer(IntegerVar {
             get: a.get_int,
@@ -191,6 +193,7 @@ fn system_input<M>(j: usize, name: &'static str, v: &Variable<M>) -> Variable<Ar
             max: r.max,
             nominal: r.nominal,
             set_derivative: Some(a.set_derivative),
+            from_state: false,
         }),
         depends_on: None,
     }

@@ -77,7 +77,15 @@ pub unsafe fn get_real<M: CoSimModel>(
     call::<M>(c, "fmi2GetReal", st::GET, |inst| {
         let vr = slice(vr, n, "vr[]")?;
         let value = slice_mut(value, n, "value[]")?;
-        inst.core.update();
+        // Between steps, variables read from the state are current without calculate_values
+        // (RealVar::from_state): a master that reads only those (a controller's measured
+        // states) leaves the outputs' evaluation to the get that needs it, if any. Before
+        // initialisation ends calculate_values derives the state from the parameters.
+        if inst.core.dirty
+            && !(inst.core.state == State::StepComplete && inst.reals.all_from_state(vr))
+        {
+            inst.core.update();
+        }
         for (r, out) in vr.iter().zip(value.iter_mut()) {
             match inst.reals.getter(*r) {
                 Some(get) => *out = get(&inst.core.model),
