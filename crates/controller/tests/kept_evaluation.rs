@@ -9,19 +9,12 @@
 
 use controller::{Controller, Mode};
 use fmi_export::sys::*;
-use fmi_export::testing::initializing_instance;
+use fmi_export::testing::{initializing_instance, vr};
 use fmi_export::{ffi, CoSimModel};
 use model_description::{Causality, Kind};
 use std::f64::consts::PI;
 
 const TS: f64 = 1e-3;
-
-fn vr(name: &str) -> u32 {
-    Controller::variables()
-        .iter()
-        .position(|v| v.name == name)
-        .unwrap_or_else(|| panic!("no variable {name}")) as u32
-}
 
 fn demand(t: f64) -> [f64; 2] {
     let s = -20.0 - 40.0 * (2.0 * PI * 0.6 * t).cos();
@@ -42,12 +35,12 @@ fn real_outputs() -> Vec<u32> {
 fn kept_and_deferred_evaluations_equal_fresh_ones_bit_for_bit() {
     let ok = fmi2Status_fmi2OK;
     let inputs = [
-        vr("shoulder.angle_demand"),
-        vr("elbow.angle_demand"),
-        vr("shoulder.angle"),
-        vr("elbow.angle"),
+        vr::<Controller>("shoulder.angle_demand"),
+        vr::<Controller>("elbow.angle_demand"),
+        vr::<Controller>("shoulder.angle"),
+        vr::<Controller>("elbow.angle"),
     ];
-    let mode_vr = vr("mode");
+    let mode_vr = vr::<Controller>("mode");
     let outputs = real_outputs();
     let get = |m: &Controller| -> Vec<u64> {
         outputs
@@ -81,7 +74,7 @@ fn kept_and_deferred_evaluations_equal_fresh_ones_bit_for_bit() {
 
             let mut out = vec![0.0; outputs.len()];
             // The shoulder's integral gain of this mode: a change shows in its integrator.
-            let ki = vr(match mode {
+            let ki = vr::<Controller>(match mode {
                 Mode::Fpvc => "fpvc.shoulder.ki",
                 Mode::Vpvc => "vpvc.shoulder.ki",
             });

@@ -113,19 +113,50 @@ pub fn edited<M: CoSimModel>(bytes: &[u8], edit: impl FnOnce(&mut M)) -> Vec<u8>
     edited_snapshot::<M>(bytes, |s| edit(&mut s.model))
 }
 
-/// The bits of every Real variable of `c` (fmi2GetReal: allowed after initialisation, in the
-/// error state too), to show that refused calls changed nothing.
+/// The value reference of `M`'s variable `name` (panics if there is none).
+pub fn vr<M: CoSimModel>(name: &str) -> u32 {
+    M::variables()
+        .iter()
+        .position(|v| v.name == name)
+        .unwrap_or_else(|| panic!("no variable {name}")) as u32
+}
+
+/// The value references of every Real variable of `M`.
+pub fn reals<M: CoSimModel>() -> Vec<u32> {
+    (0..M::variables().len() as u32)
+        .filter(|&r| matches!(M::variables()[r as usize].kind, Kind::Real(_)))
+        .collect()
+}
+
+/// The bits of Real variables `vrs` of the model `m`, read by their getters (what the FMI
+/// layer returns once the model's outputs are current).
+pub fn model_bits<M: CoSimModel>(m: &M, vrs: &[u32]) -> Vec<u64> {
+    vrs.iter()
+        .map(|&r| match &M::variables()[r as usize].kind {
+            Kind::Real(rv) => (rv.get)(m).to_bits(),
+            _ => panic!("variable {r} is not a Real"),
+        })
+        .collect()
+}
+
+/// fmi2GetReal of `vrs` (which must succeed), as bits.
 ///
 /// # Safety
 /// `c` is a live instance of `M`.
-pub unsafe fn real_bits<M: CoSimModel>(c: fmi2Component) -> Vec<u64> {
-    let vrs: Vec<u32> = (0..M::variables().len() as u32)
-        .filter(|&r| matches!(M::variables()[r as usize].kind, Kind::Real(_)))
-        .collect();
+pub unsafe fn got_bits<M: CoSimModel>(c: fmi2Component, vrs: &[u32]) -> Vec<u64> {
     let mut x = vec![0.0; vrs.len()];
     assert_eq!(
         ffi::get_real::<M>(c, vrs.as_ptr(), vrs.len(), x.as_mut_ptr()),
         OK
     );
     x.iter().map(|v| v.to_bits()).collect()
+}
+
+/// The bits of every Real variable of `c` (fmi2GetReal: allowed after initialisation, in the
+/// error state too), to show that refused calls changed nothing.
+///
+/// # Safety
+/// `c` is a live instance of `M`.
+pub unsafe fn real_bits<M: CoSimModel>(c: fmi2Component) -> Vec<u64> {
+    got_bits::<M>(c, &reals::<M>())
 }

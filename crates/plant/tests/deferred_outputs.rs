@@ -6,47 +6,15 @@
 //! stepped again.
 
 use fmi_export::sys::*;
-use fmi_export::testing::{initializing_instance, serialized_state};
+use fmi_export::testing::{
+    got_bits, initializing_instance, model_bits, reals, serialized_state, vr,
+};
 use fmi_export::{ffi, CoSimModel};
-use model_description::Kind;
 use plant::Plant;
 use std::ptr::null_mut;
 
 const H: f64 = 1e-3;
 const OK: fmi2Status = fmi2Status_fmi2OK;
-
-fn vr(name: &str) -> u32 {
-    Plant::variables()
-        .iter()
-        .position(|v| v.name == name)
-        .unwrap_or_else(|| panic!("no variable {name}")) as u32
-}
-
-/// Every Real variable (outputs, states shown, parameters): all must agree.
-fn reals() -> Vec<u32> {
-    (0..Plant::variables().len() as u32)
-        .filter(|&r| matches!(Plant::variables()[r as usize].kind, Kind::Real(_)))
-        .collect()
-}
-
-fn bits_of(m: &Plant, vrs: &[u32]) -> Vec<u64> {
-    vrs.iter()
-        .map(|&r| match &Plant::variables()[r as usize].kind {
-            Kind::Real(rv) => (rv.get)(m).to_bits(),
-            _ => unreachable!(),
-        })
-        .collect()
-}
-
-/// fmi2GetReal of `vrs`, as bits.
-unsafe fn got(c: fmi2Component, vrs: &[u32]) -> Vec<u64> {
-    let mut x = vec![0.0; vrs.len()];
-    assert_eq!(
-        ffi::get_real::<Plant>(c, vrs.as_ptr(), vrs.len(), x.as_mut_ptr()),
-        OK
-    );
-    x.iter().map(|v| v.to_bits()).collect()
-}
 
 /// The commands of step k: spools swinging, the pump speed stepping.
 fn commands(k: u32) -> [f64; 3] {
@@ -76,11 +44,11 @@ unsafe fn restore(c: fmi2Component, bytes: &[u8]) {
 fn deferred_outputs_equal_the_direct_plants_bit_for_bit() {
     const { assert!(Plant::STEP_DEFERS_VALUES) };
     let inputs = [
-        vr("shoulder.valve_command"),
-        vr("elbow.valve_command"),
-        vr("motor.speed_command"),
+        vr::<Plant>("shoulder.valve_command"),
+        vr::<Plant>("elbow.valve_command"),
+        vr::<Plant>("motor.speed_command"),
     ];
-    let all = reals();
+    let all = reals::<Plant>();
     // SAFETY: the component lives until free_instance; every slice outlives its call.
     unsafe {
         let c = initializing_instance::<Plant>("deferred");
@@ -94,7 +62,11 @@ fn deferred_outputs_equal_the_direct_plants_bit_for_bit() {
         (direct.inputs.valve_command, direct.inputs.speed_command) = ([u0[0], u0[1]], u0[2]);
         direct.setup_experiment(0.0, None);
         direct.exit_initialization(0.0).unwrap();
-        assert_eq!(got(c, &all), bits_of(&direct, &all), "after initialisation");
+        assert_eq!(
+            got_bits::<Plant>(c, &all),
+            model_bits(&direct, &all),
+            "after initialisation"
+        );
 
         let mut saved: Option<(u32, Vec<u8>, Plant)> = None;
         let mut k = 0u32;
@@ -111,8 +83,8 @@ fn deferred_outputs_equal_the_direct_plants_bit_for_bit() {
                 let mut probe = direct.clone();
                 probe.update_outputs();
                 assert_eq!(
-                    got(c, &all),
-                    bits_of(&probe, &all),
+                    got_bits::<Plant>(c, &all),
+                    model_bits(&probe, &all),
                     "set then get at step {k}"
                 );
             }
@@ -125,7 +97,11 @@ fn deferred_outputs_equal_the_direct_plants_bit_for_bit() {
             k += 1;
             if k.is_multiple_of(5) {
                 // Read before any input is set: the outputs at t + h, from the inputs held.
-                assert_eq!(got(c, &all), bits_of(&direct, &all), "after step {k}");
+                assert_eq!(
+                    got_bits::<Plant>(c, &all),
+                    model_bits(&direct, &all),
+                    "after step {k}"
+                );
             }
             if k == 1000 && !replayed {
                 // Back to the serialized state of step 700: the same steps again, to the bit.
@@ -137,11 +113,19 @@ fn deferred_outputs_equal_the_direct_plants_bit_for_bit() {
                 // Saved after the inputs of step 700 were set: the outputs follow them.
                 let mut probe = direct.clone();
                 probe.update_outputs();
-                assert_eq!(got(c, &all), bits_of(&probe, &all), "restored at {k}");
+                assert_eq!(
+                    got_bits::<Plant>(c, &all),
+                    model_bits(&probe, &all),
+                    "restored at {k}"
+                );
             }
         }
         assert!(replayed);
-        assert_eq!(got(c, &all), bits_of(&direct, &all), "at the end");
+        assert_eq!(
+            got_bits::<Plant>(c, &all),
+            model_bits(&direct, &all),
+            "at the end"
+        );
         ffi::free_instance::<Plant>(c);
     }
 }

@@ -6,7 +6,7 @@
 //! with a full get now and then, leave every value as the plant advanced directly gives it.
 
 use fmi_export::sys::*;
-use fmi_export::testing::initializing_instance;
+use fmi_export::testing::{got_bits, initializing_instance, model_bits, reals, vr};
 use fmi_export::{ffi, CoSimModel};
 use model_description::Kind;
 use plant::model::Outputs;
@@ -32,33 +32,6 @@ const FROM_STATE: [(&str, Field); 12] = [
     ("supply_pressure", |o| o.supply_pressure),
     ("motor.speed", |o| o.motor_speed),
 ];
-
-fn vr(name: &str) -> u32 {
-    Plant::variables()
-        .iter()
-        .position(|v| v.name == name)
-        .unwrap_or_else(|| panic!("no variable {name}")) as u32
-}
-
-fn getter(r: u32) -> fn(&Plant) -> f64 {
-    match &Plant::variables()[r as usize].kind {
-        Kind::Real(rv) => rv.get,
-        _ => panic!("{r} is not a Real"),
-    }
-}
-
-fn bits_of(m: &Plant, vrs: &[u32]) -> Vec<u64> {
-    vrs.iter().map(|&r| getter(r)(m).to_bits()).collect()
-}
-
-unsafe fn got(c: fmi2Component, vrs: &[u32]) -> Vec<u64> {
-    let mut x = vec![0.0; vrs.len()];
-    assert_eq!(
-        ffi::get_real::<Plant>(c, vrs.as_ptr(), vrs.len(), x.as_mut_ptr()),
-        OK
-    );
-    x.iter().map(|v| v.to_bits()).collect()
-}
 
 /// Step k's commands: valves shut with the pump running (the relief opens), then both
 /// valves wide open, then shut again on the moving arm (the expanding chambers cavitate),
@@ -96,8 +69,8 @@ fn outputs_read_from_the_state_are_the_evaluated_ones() {
         (p.inputs.valve_command, p.inputs.speed_command) = ([u[0], u[1]], u[2]);
         p.advance(H).unwrap();
         for (name, field) in FROM_STATE {
-            let (read, evaluated) = (getter(vr(name))(&p), field(&p.out));
-            assert_eq!(read.to_bits(), evaluated.to_bits(), "{name} at step {k}");
+            let read = model_bits(&p, &[vr::<Plant>(name)]);
+            assert_eq!(read, [field(&p.out).to_bits()], "{name} at step {k}");
         }
         floor_reached |= p.out.cavitation.iter().any(|&c| c);
         relief_flowed |= p.out.relief_flow > 0.0;
@@ -109,9 +82,9 @@ fn outputs_read_from_the_state_are_the_evaluated_ones() {
 #[test]
 fn gets_of_state_outputs_only_keep_the_direct_plants_values() {
     let inputs = [
-        vr("shoulder.valve_command"),
-        vr("elbow.valve_command"),
-        vr("motor.speed_command"),
+        vr::<Plant>("shoulder.valve_command"),
+        vr::<Plant>("elbow.valve_command"),
+        vr::<Plant>("motor.speed_command"),
     ];
     // What the controller reads: the angles and the pressures.
     let coupling: Vec<u32> = [
@@ -123,11 +96,9 @@ fn gets_of_state_outputs_only_keep_the_direct_plants_values() {
         "elbow.pressure_b",
         "supply_pressure",
     ]
-    .map(vr)
+    .map(vr::<Plant>)
     .to_vec();
-    let all: Vec<u32> = (0..Plant::variables().len() as u32)
-        .filter(|&r| matches!(Plant::variables()[r as usize].kind, Kind::Real(_)))
-        .collect();
+    let all = reals::<Plant>();
     // SAFETY: the component lives until free_instance; every slice outlives its call.
     unsafe {
         let c = initializing_instance::<Plant>("from_state");
@@ -142,16 +113,28 @@ fn gets_of_state_outputs_only_keep_the_direct_plants_values() {
                 OK
             );
             (direct.inputs.valve_command, direct.inputs.speed_command) = ([u[0], u[1]], u[2]);
-            assert_eq!(got(c, &coupling), bits_of(&direct, &coupling), "step {k}");
+            assert_eq!(
+                got_bits::<Plant>(c, &coupling),
+                model_bits(&direct, &coupling),
+                "step {k}"
+            );
             if k % 7 == 3 {
                 let mut probe = direct.clone();
                 probe.update_outputs();
-                assert_eq!(got(c, &all), bits_of(&probe, &all), "full get at step {k}");
+                assert_eq!(
+                    got_bits::<Plant>(c, &all),
+                    model_bits(&probe, &all),
+                    "full get at step {k}"
+                );
             }
             assert_eq!(ffi::do_step::<Plant>(c, k as f64 * H, H, 1), OK);
             direct.advance(H).unwrap();
         }
-        assert_eq!(got(c, &all), bits_of(&direct, &all), "at the end");
+        assert_eq!(
+            got_bits::<Plant>(c, &all),
+            model_bits(&direct, &all),
+            "at the end"
+        );
         ffi::free_instance::<Plant>(c);
     }
 }
@@ -160,13 +143,16 @@ fn gets_of_state_outputs_only_keep_the_direct_plants_values() {
 /// evaluation, so a get of state outputs alone must still make it.
 #[test]
 fn before_initialisation_ends_a_state_get_follows_the_parameters() {
-    let (start, angle) = (vr("shoulder.angle_start"), vr("shoulder.angle"));
+    let (start, angle) = (
+        vr::<Plant>("shoulder.angle_start"),
+        vr::<Plant>("shoulder.angle"),
+    );
     // SAFETY: the component lives until free_instance; every slice outlives its call.
     unsafe {
         let c = initializing_instance::<Plant>("from_state_init");
         for q in [-0.4, 0.3] {
             assert_eq!(ffi::set_real::<Plant>(c, &start, 1, &q), OK);
-            assert_eq!(got(c, &[angle]), vec![f64::to_bits(q)]);
+            assert_eq!(got_bits::<Plant>(c, &[angle]), vec![f64::to_bits(q)]);
         }
         ffi::free_instance::<Plant>(c);
     }
