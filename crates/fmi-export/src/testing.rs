@@ -152,6 +152,15 @@ pub unsafe fn got_bits<M: CoSimModel>(c: fmi2Component, vrs: &[u32]) -> Vec<u64>
     x.iter().map(|v| v.to_bits()).collect()
 }
 
+/// Asserts that fmi2GetReal of `vrs` gives the bits the model `m` holds (`what` names the
+/// point in the message).
+///
+/// # Safety
+/// `c` is a live instance of `M`.
+pub unsafe fn assert_gets<M: CoSimModel>(c: fmi2Component, m: &M, vrs: &[u32], what: &str) {
+    assert_eq!(got_bits::<M>(c, vrs), model_bits(m, vrs), "{what}");
+}
+
 /// The bits of every Real variable of `c` (fmi2GetReal: allowed after initialisation, in the
 /// error state too), to show that refused calls changed nothing.
 ///

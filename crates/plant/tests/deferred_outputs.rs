@@ -6,15 +6,21 @@
 //! stepped again.
 
 use fmi_export::sys::*;
-use fmi_export::testing::{
-    got_bits, initializing_instance, model_bits, reals, serialized_state, vr,
-};
+use fmi_export::testing::{assert_gets, initializing_instance, reals, serialized_state, vr};
 use fmi_export::{ffi, CoSimModel};
 use plant::Plant;
 use std::ptr::null_mut;
 
 const H: f64 = 1e-3;
 const OK: fmi2Status = fmi2Status_fmi2OK;
+
+/// The direct plant with its outputs evaluated at its state and inputs as they are (what a
+/// get through the FMI layer evaluates).
+fn evaluated(p: &Plant) -> Plant {
+    let mut q = p.clone();
+    q.update_outputs();
+    q
+}
 
 /// The commands of step k: spools swinging, the pump speed stepping.
 fn commands(k: u32) -> [f64; 3] {
@@ -62,11 +68,7 @@ fn deferred_outputs_equal_the_direct_plants_bit_for_bit() {
         (direct.inputs.valve_command, direct.inputs.speed_command) = ([u0[0], u0[1]], u0[2]);
         direct.setup_experiment(0.0, None);
         direct.exit_initialization(0.0).unwrap();
-        assert_eq!(
-            got_bits::<Plant>(c, &all),
-            model_bits(&direct, &all),
-            "after initialisation"
-        );
+        assert_gets(c, &direct, &all, "after initialisation");
 
         let mut saved: Option<(u32, Vec<u8>, Plant)> = None;
         let mut k = 0u32;
@@ -80,12 +82,11 @@ fn deferred_outputs_equal_the_direct_plants_bit_for_bit() {
             (direct.inputs.valve_command, direct.inputs.speed_command) = ([u[0], u[1]], u[2]);
             if k.is_multiple_of(3) {
                 // Read after the set: the outputs follow the inputs just set.
-                let mut probe = direct.clone();
-                probe.update_outputs();
-                assert_eq!(
-                    got_bits::<Plant>(c, &all),
-                    model_bits(&probe, &all),
-                    "set then get at step {k}"
+                assert_gets(
+                    c,
+                    &evaluated(&direct),
+                    &all,
+                    &format!("set then get at step {k}"),
                 );
             }
             if k == 700 && !replayed {
@@ -97,11 +98,7 @@ fn deferred_outputs_equal_the_direct_plants_bit_for_bit() {
             k += 1;
             if k.is_multiple_of(5) {
                 // Read before any input is set: the outputs at t + h, from the inputs held.
-                assert_eq!(
-                    got_bits::<Plant>(c, &all),
-                    model_bits(&direct, &all),
-                    "after step {k}"
-                );
+                assert_gets(c, &direct, &all, &format!("after step {k}"));
             }
             if k == 1000 && !replayed {
                 // Back to the serialized state of step 700: the same steps again, to the bit.
@@ -111,21 +108,11 @@ fn deferred_outputs_equal_the_direct_plants_bit_for_bit() {
                 k = k0;
                 replayed = true;
                 // Saved after the inputs of step 700 were set: the outputs follow them.
-                let mut probe = direct.clone();
-                probe.update_outputs();
-                assert_eq!(
-                    got_bits::<Plant>(c, &all),
-                    model_bits(&probe, &all),
-                    "restored at {k}"
-                );
+                assert_gets(c, &evaluated(&direct), &all, &format!("restored at {k}"));
             }
         }
         assert!(replayed);
-        assert_eq!(
-            got_bits::<Plant>(c, &all),
-            model_bits(&direct, &all),
-            "at the end"
-        );
+        assert_gets(c, &direct, &all, "at the end");
         ffi::free_instance::<Plant>(c);
     }
 }

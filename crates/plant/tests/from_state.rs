@@ -6,7 +6,7 @@
 //! with a full get now and then, leave every value as the plant advanced directly gives it.
 
 use fmi_export::sys::*;
-use fmi_export::testing::{got_bits, initializing_instance, model_bits, reals, vr};
+use fmi_export::testing::{assert_gets, got_bits, initializing_instance, model_bits, reals, vr};
 use fmi_export::{ffi, CoSimModel};
 use model_description::Kind;
 use plant::model::Outputs;
@@ -14,6 +14,14 @@ use plant::Plant;
 
 const H: f64 = 1e-3;
 const OK: fmi2Status = fmi2Status_fmi2OK;
+
+/// The direct plant with its outputs evaluated at its state and inputs as they are (what a
+/// get through the FMI layer evaluates).
+fn evaluated(p: &Plant) -> Plant {
+    let mut q = p.clone();
+    q.update_outputs();
+    q
+}
 
 type Field = fn(&Outputs) -> f64;
 
@@ -113,28 +121,19 @@ fn gets_of_state_outputs_only_keep_the_direct_plants_values() {
                 OK
             );
             (direct.inputs.valve_command, direct.inputs.speed_command) = ([u[0], u[1]], u[2]);
-            assert_eq!(
-                got_bits::<Plant>(c, &coupling),
-                model_bits(&direct, &coupling),
-                "step {k}"
-            );
+            assert_gets(c, &direct, &coupling, &format!("step {k}"));
             if k % 7 == 3 {
-                let mut probe = direct.clone();
-                probe.update_outputs();
-                assert_eq!(
-                    got_bits::<Plant>(c, &all),
-                    model_bits(&probe, &all),
-                    "full get at step {k}"
+                assert_gets(
+                    c,
+                    &evaluated(&direct),
+                    &all,
+                    &format!("full get at step {k}"),
                 );
             }
             assert_eq!(ffi::do_step::<Plant>(c, k as f64 * H, H, 1), OK);
             direct.advance(H).unwrap();
         }
-        assert_eq!(
-            got_bits::<Plant>(c, &all),
-            model_bits(&direct, &all),
-            "at the end"
-        );
+        assert_gets(c, &direct, &all, "at the end");
         ffi::free_instance::<Plant>(c);
     }
 }
