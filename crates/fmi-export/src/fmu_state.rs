@@ -9,22 +9,37 @@ use crate::instance::Core;
 use serde::{Deserialize, Serialize};
 
 pub const MAGIC: &[u8; 8] = b"VPVCFMUS";
-/// Bumped whenever a model's payload layout changes, so older bytes are refused by the header.
-pub const FORMAT_VERSION: u32 = 3;
+/// Bumped whenever a model's payload layout changes, so older bytes are refused by the header
+/// instead of being misread (fmu-checks' `state_layouts` test fails until it is, and keeps one
+/// recorded state per model and version).
+pub const FORMAT_VERSION: u32 = 4;
 
 pub fn encode<M: Serialize>(snapshot: &Core<M>, guid: &str) -> Result<Vec<u8>, String> {
     let payload =
         postcard::to_stdvec(snapshot).map_err(|e| format!("cannot encode the FMU state: {e}"))?;
-    let mut out = Vec::with_capacity(8 + 4 + 2 + guid.len() + 8 + payload.len() + 4);
-    out.extend_from_slice(MAGIC);
-    out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
-    out.extend_from_slice(&(guid.len() as u16).to_le_bytes());
-    out.extend_from_slice(guid.as_bytes());
-    out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
-    out.extend_from_slice(&payload);
+    Ok(wrap(FORMAT_VERSION, guid, &payload))
+}
+
+/// The whole encoding of `payload` under a header of `version` and `guid`, with its
+/// checksum (what [`encode`] writes; tests and fuzzers also wrap other versions and payloads).
+pub fn wrap(version: u32, guid: &str, payload: &[u8]) -> Vec<u8> {
+    let mut out = header(version, guid, payload.len());
+    out.reserve(payload.len() + 4);
+    out.extend_from_slice(payload);
     let crc = crc32fast::hash(&out);
     out.extend_from_slice(&crc.to_le_bytes());
-    Ok(out)
+    out
+}
+
+/// The header before a payload of `payload_len` bytes.
+pub fn header(version: u32, guid: &str, payload_len: usize) -> Vec<u8> {
+    let mut out = Vec::with_capacity(8 + 4 + 2 + guid.len() + 8);
+    out.extend_from_slice(MAGIC);
+    out.extend_from_slice(&version.to_le_bytes());
+    out.extend_from_slice(&(guid.len() as u16).to_le_bytes());
+    out.extend_from_slice(guid.as_bytes());
+    out.extend_from_slice(&(payload_len as u64).to_le_bytes());
+    out
 }
 
 fn take<'a>(bytes: &mut &'a [u8], n: usize, what: &str) -> Result<&'a [u8], String> {
@@ -36,7 +51,9 @@ fn take<'a>(bytes: &mut &'a [u8], n: usize, what: &str) -> Result<&'a [u8], Stri
     Ok(head)
 }
 
-pub fn decode<M: for<'de> Deserialize<'de>>(bytes: &[u8], guid: &str) -> Result<Core<M>, String> {
+/// The format version, GUID and payload of well-framed bytes (magic, lengths and checksum
+/// right), before anything is decoded.
+pub fn unwrap(bytes: &[u8]) -> Result<(u32, &[u8], &[u8]), String> {
     let mut rest = bytes;
     if take(&mut rest, 8, "header")? != MAGIC {
         return Err(
@@ -44,18 +61,9 @@ pub fn decode<M: for<'de> Deserialize<'de>>(bytes: &[u8], guid: &str) -> Result<
         );
     }
     let version = u32::from_le_bytes(take(&mut rest, 4, "header")?.try_into().expect("4 bytes"));
-    if version != FORMAT_VERSION {
-        return Err(format!("serialized FMU state has format version {version}, this FMU reads version {FORMAT_VERSION}"));
-    }
     let glen =
         u16::from_le_bytes(take(&mut rest, 2, "header")?.try_into().expect("2 bytes")) as usize;
-    let g = take(&mut rest, glen, "GUID")?;
-    if g != guid.as_bytes() {
-        return Err(format!(
-            "serialized FMU state belongs to another FMU (GUID \"{}\", expected {guid})",
-            g.escape_ascii()
-        ));
-    }
+    let guid = take(&mut rest, glen, "GUID")?;
     let plen = u64::from_le_bytes(take(&mut rest, 8, "header")?.try_into().expect("8 bytes"));
     let plen = usize::try_from(plen)
         .map_err(|_| "serialized FMU state has an impossible length".to_string())?;
@@ -70,6 +78,20 @@ pub fn decode<M: for<'de> Deserialize<'de>>(bytes: &[u8], guid: &str) -> Result<
     let crc = u32::from_le_bytes(crc_bytes.try_into().expect("4 bytes"));
     if crc != crc32fast::hash(&bytes[..bytes.len() - 4]) {
         return Err("serialized FMU state is corrupted (checksum mismatch)".into());
+    }
+    Ok((version, guid, payload))
+}
+
+pub fn decode<M: for<'de> Deserialize<'de>>(bytes: &[u8], guid: &str) -> Result<Core<M>, String> {
+    let (version, g, payload) = unwrap(bytes)?;
+    if version != FORMAT_VERSION {
+        return Err(format!("serialized FMU state has format version {version}, this FMU reads version {FORMAT_VERSION}"));
+    }
+    if g != guid.as_bytes() {
+        return Err(format!(
+            "serialized FMU state belongs to another FMU (GUID \"{}\", expected {guid})",
+            g.escape_ascii()
+        ));
     }
     let (snap, extra): (Core<M>, &[u8]) = postcard::take_from_bytes(payload)
         .map_err(|e| format!("serialized FMU state cannot be decoded: {e}"))?;

@@ -69,9 +69,8 @@ pub fn states<M: CoSimModel>(api: &Api) -> Vec<(String, Vec<u8>)> {
 /// Writes the seed files into `dir`.
 pub fn write<M: CoSimModel>(api: &Api, dir: &Path) -> std::io::Result<()> {
     std::fs::create_dir_all(dir)?;
-    let hlen = crate::state_bytes::header(M::guid(), 0).len();
     for (label, blob) in states::<M>(api) {
-        let payload = &blob[hlen..blob.len() - 4];
+        let (_, _, payload) = fmi_export::fmu_state::unwrap(&blob).expect("a framed state");
         for (mode, name, body) in [
             (0u8, "raw", &blob[..]),
             (1, "crc", &blob[..]),

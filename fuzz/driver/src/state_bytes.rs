@@ -11,7 +11,7 @@
 use crate::api::{checked, succeeded, OK};
 use crate::calls::Master;
 use crate::{f, Api};
-use fmi_export::fmu_state::{FORMAT_VERSION, MAGIC};
+use fmi_export::fmu_state::{wrap, FORMAT_VERSION, MAGIC};
 use fmi_export::sys::*;
 use fmi_export::CoSimModel;
 use std::ffi::c_char;
@@ -20,17 +20,6 @@ use std::ptr::null_mut;
 /// Steps tried from an accepted state, and their size (s).
 const STEPS: usize = 4;
 const H: f64 = 1e-3;
-
-/// The header the layer writes before a payload (see fmi_export::fmu_state).
-pub fn header(guid: &str, payload_len: usize) -> Vec<u8> {
-    let mut out = Vec::new();
-    out.extend_from_slice(MAGIC);
-    out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
-    out.extend_from_slice(&(guid.len() as u16).to_le_bytes());
-    out.extend_from_slice(guid.as_bytes());
-    out.extend_from_slice(&(payload_len as u64).to_le_bytes());
-    out
-}
 
 /// `blob` with its GUID replaced by `guid`, if its header parses that far.
 fn with_guid(blob: &[u8], guid: &str) -> Vec<u8> {
@@ -64,13 +53,7 @@ pub fn bytes<M: CoSimModel>(data: &[u8]) -> Option<Vec<u8>> {
             }
             b
         }
-        _ => {
-            let mut b = header(M::guid(), rest.len());
-            b.extend_from_slice(rest);
-            let crc = crc32fast::hash(&b);
-            b.extend_from_slice(&crc.to_le_bytes());
-            b
-        }
+        _ => wrap(FORMAT_VERSION, M::guid(), rest),
     })
 }
 

@@ -213,7 +213,10 @@ fn a_foreign_states_guid_is_escaped() {
             fmi2Status_fmi2OK
         );
         // The GUID starts after the magic (8), the version (4) and its length (2).
+        // A foreign state's own checksum is right: the checksum is checked first.
         bytes[14..18].copy_from_slice(b"\xff\n\x1b\"");
+        let crc = crc32fast::hash(&bytes[..n - 4]);
+        bytes[n - 4..].copy_from_slice(&crc.to_le_bytes());
         let mut q: fmi2FMUstate = std::ptr::null_mut();
         assert_eq!(
             fmi2DeSerializeFMUstate(c, bytes.as_ptr() as *const fmi2Byte, n, &mut q),
