@@ -55,7 +55,7 @@ pub enum Command {
         full: bool,
     },
     /// Run an SSP 1.0 archive of FMI 2.0 Co-Simulation FMUs (e.g. target/fmu/arm_loop.ssp):
-    /// Gauss-Seidel in dependency order; writes <out>/<name>.csv.
+    /// Gauss-Seidel in dependency order; writes OUT/NAME.csv.
     Ssp {
         file: PathBuf,
         /// Stop time, s [default: the SSD's DefaultExperiment stopTime].
@@ -86,7 +86,7 @@ pub enum Command {
         /// Output folder.
         #[arg(long, default_value = "study")]
         out: PathBuf,
-        /// Folder with the FMUs [default: $VPVC_FMU_DIR or <workspace>/target/fmu].
+        /// Folder with the FMUs [default: $VPVC_FMU_DIR or WORKSPACE/target/fmu].
         #[arg(long)]
         fmu_dir: Option<PathBuf>,
         /// Runs in parallel [default: one per core].
@@ -106,7 +106,7 @@ pub enum Command {
         /// The shards' tables (sweep.csv files).
         #[arg(required = true, value_name = "PART.csv")]
         parts: Vec<PathBuf>,
-        /// Output folder [default: sweeps/<name>].
+        /// Output folder [default: sweeps/NAME].
         #[arg(long)]
         out: Option<PathBuf>,
         #[arg(long)]
@@ -115,7 +115,7 @@ pub enum Command {
     /// The paper's campaign on one core per plant solver: one table of the real-time
     /// factor, each FMU's doStep cost and wall-time distribution, the master's cost.
     Bench {
-        /// Folder with the FMUs [default: $VPVC_FMU_DIR or <workspace>/target/fmu].
+        /// Folder with the FMUs [default: $VPVC_FMU_DIR or WORKSPACE/target/fmu].
         #[arg(long)]
         fmu_dir: Option<PathBuf>,
         /// Run as a 1 kHz rig does: SCHED_FIFO on one CPU, memory locked (root or
@@ -134,7 +134,7 @@ pub struct Common {
     /// Output folder.
     #[arg(long, default_value = "results")]
     pub out: PathBuf,
-    /// Folder with arm_controller.fmu and arm_plant.fmu [default: $VPVC_FMU_DIR or <workspace>/target/fmu].
+    /// Folder with arm_controller.fmu and arm_plant.fmu [default: $VPVC_FMU_DIR or WORKSPACE/target/fmu].
     #[arg(long)]
     pub fmu_dir: Option<PathBuf>,
     /// Runs in parallel [default: one per core].
@@ -186,10 +186,10 @@ fn with_plant_params(mut scenarios: Vec<Scenario>, common: &Common) -> Vec<Scena
 pub struct SweepArgs {
     /// The sweep file (TOML).
     pub file: PathBuf,
-    /// Output folder; a sweep.csv there is resumed [default: sweeps/<name>].
+    /// Output folder; a sweep.csv there is resumed [default: sweeps/NAME].
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Folder with arm_controller.fmu and arm_plant.fmu [default: $VPVC_FMU_DIR or <workspace>/target/fmu].
+    /// Folder with arm_controller.fmu and arm_plant.fmu [default: $VPVC_FMU_DIR or WORKSPACE/target/fmu].
     #[arg(long)]
     pub fmu_dir: Option<PathBuf>,
     /// Runs in parallel [default: one per core].
