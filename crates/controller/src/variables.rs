@@ -126,9 +126,17 @@ fn pressure_input(name: &'static str, desc: &'static str, i: usize) -> V {
 
 /// A Real output, held between sample instants. It depends on the states only unless
 /// declared `.depends_on(..)` (computed from the raw demand or the measured angles at the
-/// instant).
+/// instant). Its initial value may follow any of [`ALL_INPUTS`] (the first sample is
+/// evaluated as every later one, from demand filters started at the demands), not the
+/// measured pressures: the load estimate reads them only from its first update on, so a
+/// master's initialisation has no loop through the plant's holding pressures, which follow
+/// the valve commands.
 fn output(name: &'static str, desc: &'static str) -> V {
-    V::real(name, desc).output().discrete().depends_on(&[])
+    V::real(name, desc)
+        .output()
+        .discrete()
+        .depends_on(&[])
+        .initial_depends_on(ALL_INPUTS)
 }
 
 /// A parameter, tunable between steps unless declared `.fixed_parameter()`.
@@ -174,7 +182,7 @@ fn declare() -> Vec<V> {
         output("supply_pressure_prediction", "Predicted supply pressure PS (VPVC, eqs 6-15 and the floor) or the fixed FPVC supply pressure")
             .unit("Pa", Some("bar")).get_real(|m| m.outputs.supply_pressure_prediction).depends_on(HAND),
         V::integer("master_actuator", "Master actuator: 1 shoulder, 2 elbow, 0 none (FPVC, or every axis at rest)")
-            .output().discrete().min(0.0).max(2.0).get_int(|m| m.outputs.master_actuator).depends_on(HAND),
+            .output().discrete().min(0.0).max(2.0).get_int(|m| m.outputs.master_actuator).depends_on(HAND).initial_depends_on(ALL_INPUTS),
         output("shoulder.force_prediction", "Predicted shoulder cylinder hydraulic force pa*Ap - pb*Ar (eq 26)")
             .unit("N", None).get_real(|m| m.outputs.force_prediction[0]).depends_on(HAND),
         output("elbow.force_prediction", "Predicted elbow cylinder hydraulic force pa*Ap - pb*Ar (eq 26)")

@@ -42,3 +42,44 @@ fn declared_dependencies_are_the_computed_ones() {
     );
     feedthrough::check_declared(&states).unwrap();
 }
+
+/// Controllers in Initialization Mode, their inputs set: demands and angles apart, a hand
+/// force, in both modes (each pressure setter in VPVC).
+fn initial_states() -> Vec<(Controller, f64)> {
+    [
+        (Mode::Vpvc, -10.0_f64, 90.0, 0.0),
+        (Mode::Vpvc, -30.0, 40.0, 25.0),
+        (Mode::Fpvc, -10.0, 70.0, 0.0),
+    ]
+    .into_iter()
+    .map(|(mode, s, e, force)| {
+        let mut c = Controller::new();
+        c.params.mode = mode;
+        for (i, x) in [s, e, s - 1.0, e + 1.0].into_iter().enumerate() {
+            c.set_input(i, x.to_radians());
+        }
+        c.set_input(5, -force);
+        (c, 0.0)
+    })
+    .collect()
+}
+
+#[test]
+fn initial_values_follow_only_the_declared_inputs() {
+    feedthrough::check_initial_declared(&initial_states(), false).unwrap();
+}
+
+#[test]
+fn initial_values_follow_no_measured_pressure() {
+    // So a master's initialisation has no loop through the plant's holding pressures (which
+    // follow the valve commands): OMSimulator's solver failed on it.
+    let seen: Vec<_> = initial_states()
+        .iter()
+        .flat_map(|(c, t)| feedthrough::observed_initial(c, *t))
+        .collect();
+    assert!(
+        seen.iter().all(|(_, i)| !i.contains("pressure")),
+        "{seen:?}"
+    );
+    assert!(seen.contains(&("shoulder.valve_command", "shoulder.angle")));
+}

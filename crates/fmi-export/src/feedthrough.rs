@@ -49,6 +49,64 @@ pub fn observed<M: CoSimModel>(m: &M, t: f64) -> BTreeSet<(&'static str, &'stati
     seen
 }
 
+/// The pairs (output, input) for which a change of the input in Initialization Mode moves
+/// the output's initial value, as a get in Initialization Mode computes it (calculate_values
+/// before exit_initialization) or as it is once fmi2ExitInitializationMode returned. `m` is
+/// a model in Initialization Mode, its parameters and inputs set, at start time `t0`.
+pub fn observed_initial<M: CoSimModel>(m: &M, t0: f64) -> BTreeSet<(&'static str, &'static str)> {
+    let vars = M::variables();
+    let ends = |p: &M| {
+        let mut during = p.clone();
+        during.calculate_values(t0);
+        let mut after = p.clone();
+        after
+            .exit_initialization(t0)
+            .expect("the state's initialisation succeeds");
+        after.calculate_values(t0);
+        [during, after]
+    };
+    let base = ends(m);
+    let mut seen = BTreeSet::new();
+    for input in vars.iter().filter(|v| v.causality == Causality::Input) {
+        let Kind::Real(r) = &input.kind else { continue };
+        let Some(set) = r.set else { continue };
+        let x = (r.get)(m);
+        let span = match (r.min, r.max) {
+            (Some(lo), Some(hi)) => hi - lo,
+            _ => x.abs().max(1.0),
+        };
+        for dx in [1e-4 * span, -1e-4 * span] {
+            let mut p = m.clone();
+            set(&mut p, x + dx);
+            for (after, before) in ends(&p).iter().zip(&base) {
+                for out in vars.iter().filter(|v| v.causality == Causality::Output) {
+                    if bits(out, after) != bits(out, before) {
+                        seen.insert((out.name, input.name));
+                    }
+                }
+            }
+        }
+    }
+    seen
+}
+
+/// The disagreements of declared and seen pairs, as an error listing each.
+fn agree(
+    what: &str,
+    declared: &BTreeSet<(&str, &str)>,
+    seen: &BTreeSet<(&str, &str)>,
+) -> Result<(), String> {
+    let undeclared: Vec<_> = seen.difference(declared).collect();
+    let unseen: Vec<_> = declared.difference(seen).collect();
+    if undeclared.is_empty() && unseen.is_empty() {
+        return Ok(());
+    }
+    Err(format!(
+        "{what}: outputs that follow an input without declaring it (output, input): \
+         {undeclared:?}; declared but never seen: {unseen:?}"
+    ))
+}
+
 /// Checks the declared dependencies against [`observed`] over `states`: nothing undeclared
 /// seen, nothing declared never seen. The error lists every disagreement.
 pub fn check_declared<M: CoSimModel>(states: &[(M, f64)]) -> Result<(), String> {
@@ -70,14 +128,50 @@ pub fn check_declared<M: CoSimModel>(states: &[(M, f64)]) -> Result<(), String> 
     for (m, t) in states {
         seen.extend(observed(m, *t));
     }
-    let undeclared: Vec<_> = seen.difference(&declared).collect();
-    let unseen: Vec<_> = declared.difference(&seen).collect();
-    if undeclared.is_empty() && unseen.is_empty() {
-        return Ok(());
+    agree(M::info().model_identifier, &declared, &seen)
+}
+
+/// Checks the declared initial dependencies (`initial_depends_on`) against
+/// [`observed_initial`] over `states` (models in Initialization Mode): nothing undeclared
+/// seen and, if `minimal`, nothing declared never seen (as [`check_declared`]); outputs that
+/// declare none (every known) are not checked. Not `minimal` for a model whose declared
+/// inputs are a bound by construction, followed only in states the test may not reach.
+pub fn check_initial_declared<M: CoSimModel>(
+    states: &[(M, f64)],
+    minimal: bool,
+) -> Result<(), String> {
+    let vars = M::variables();
+    let checked: BTreeSet<&str> = vars
+        .iter()
+        .filter(|v| v.initial_depends_on.is_some())
+        .map(|v| v.name)
+        .collect();
+    let declared: BTreeSet<(&str, &str)> = vars
+        .iter()
+        .flat_map(|v| {
+            v.initial_depends_on
+                .unwrap_or(&[])
+                .iter()
+                .map(|i| (v.name, *i))
+        })
+        .collect();
+    let mut seen = BTreeSet::new();
+    for (m, t) in states {
+        seen.extend(
+            observed_initial(m, *t)
+                .into_iter()
+                .filter(|(o, _)| checked.contains(o)),
+        );
     }
-    Err(format!(
-        "{}: outputs that follow an input without declaring it (output, input): {undeclared:?}; \
-         declared but never seen: {unseen:?}",
-        M::info().model_identifier
-    ))
+    // Not minimal: only what was seen is held against the declaration.
+    let declared = if minimal {
+        declared
+    } else {
+        declared.intersection(&seen).copied().collect()
+    };
+    agree(
+        &format!("{} (initial values)", M::info().model_identifier),
+        &declared,
+        &seen,
+    )
 }

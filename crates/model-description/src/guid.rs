@@ -46,7 +46,7 @@ pub fn interface_fingerprint<M>(info: &ModelInfo, vars: &[Variable<M>]) -> Strin
                 let _ = write!(s, "{:?}", b.start);
             }
         }
-        let _ = write!(s, ":{:?};", v.depends_on);
+        let _ = write!(s, ":{:?}:{:?};", v.depends_on, v.initial_depends_on);
     }
     s
 }

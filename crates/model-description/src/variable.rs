@@ -121,6 +121,10 @@ pub struct Variable<M> {
     /// For outputs: the names of the inputs it depends on directly. `None` means
     /// "depends on every input" (no `dependencies` attribute); `Some(&[])` means none.
     pub depends_on: Option<&'static [&'static str]>,
+    /// For initial unknowns: the inputs its value at the end of Initialization Mode depends
+    /// on, besides every parameter. `None` means "depends on every known" (no
+    /// `dependencies` attribute in `InitialUnknowns`).
+    pub initial_depends_on: Option<&'static [&'static str]>,
 }
 
 fn no_get_real<M>(_: &M) -> f64 {
@@ -155,6 +159,7 @@ impl<M> Variable<M> {
                 from_state: false,
             }),
             depends_on: None,
+            initial_depends_on: None,
         }
     }
 
@@ -175,6 +180,7 @@ impl<M> Variable<M> {
                 enumeration: None,
             }),
             depends_on: None,
+            initial_depends_on: None,
         }
     }
 
@@ -205,6 +211,7 @@ impl<M> Variable<M> {
                 start: None,
             }),
             depends_on: None,
+            initial_depends_on: None,
         }
     }
 
@@ -252,6 +259,12 @@ impl<M> Variable<M> {
     /// The inputs (by name) this output depends on directly; `&[]` for none.
     pub fn depends_on(mut self, inputs: &'static [&'static str]) -> Self {
         self.depends_on = Some(inputs);
+        self
+    }
+    /// The inputs (by name) this output's initial value depends on, besides the parameters
+    /// (FMI's `InitialUnknowns`); `&[]` for none.
+    pub fn initial_depends_on(mut self, inputs: &'static [&'static str]) -> Self {
+        self.initial_depends_on = Some(inputs);
         self
     }
 
@@ -505,16 +518,24 @@ pub fn check_table<M>(
             return Err(format!("{} is not settable but has a setter", v.name));
         }
         if v.causality == Causality::Output {
-            if let Some(deps) = v.depends_on {
-                for d in deps {
-                    let ok = vars
-                        .iter()
-                        .any(|w| w.name == *d && w.causality == Causality::Input);
-                    if !ok {
-                        return Err(format!("{} depends on {d}, which is no input", v.name));
-                    }
+            for d in v
+                .depends_on
+                .into_iter()
+                .chain(v.initial_depends_on)
+                .flatten()
+            {
+                let ok = vars
+                    .iter()
+                    .any(|w| w.name == *d && w.causality == Causality::Input);
+                if !ok {
+                    return Err(format!("{} depends on {d}, which is no input", v.name));
                 }
             }
+        } else if v.initial_depends_on.is_some() {
+            return Err(format!(
+                "{} declares initial dependencies but is no output",
+                v.name
+            ));
         }
     }
     Ok(())

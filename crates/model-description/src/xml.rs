@@ -300,9 +300,27 @@ pub fn model_description_xml<M>(info: &ModelInfo, vars: &[Variable<M>]) -> Strin
         })
         .collect();
     if !initial_unknowns.is_empty() {
+        // The knowns an initial value may depend on besides inputs: the parameters (initial
+        // "exact"), all of them listed, since any may enter the initial state.
+        let parameters: Vec<usize> = vars
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| v.causality == Causality::Parameter)
+            .map(|(i, _)| i + 1)
+            .collect();
         x.open("InitialUnknowns", &[]);
-        for (i, _) in &initial_unknowns {
-            x.empty("Unknown", &[("index", (i + 1).to_string())]);
+        for (i, v) in &initial_unknowns {
+            let mut a = vec![("index", (i + 1).to_string())];
+            if let Some(d) = v.initial_depends_on {
+                let mut idx: Vec<usize> = d.iter().map(|n| index_of(n)).collect();
+                idx.extend(&parameters);
+                idx.sort_unstable();
+                idx.dedup();
+                let list = idx.iter().map(|i| i.to_string()).collect::<Vec<_>>();
+                a.push(("dependencies", list.join(" ")));
+                a.push(("dependenciesKind", vec!["dependent"; idx.len()].join(" ")));
+            }
+            x.empty("Unknown", &a);
         }
         x.close("InitialUnknowns");
     }
@@ -357,7 +375,8 @@ mod tests {
                 .output()
                 .unit("Pa", Some("bar"))
                 .get_real(|m: &M| m.x)
-                .depends_on(&[]),
+                .depends_on(&[])
+                .initial_depends_on(&["u"]),
             Variable::real("z", "output with feedthrough")
                 .output()
                 .get_real(|m: &M| m.x)
@@ -383,6 +402,12 @@ mod tests {
         assert!(x.contains(r#"<BaseUnit kg="1" m="-1" s="-2"/>"#));
         assert!(x.contains(r#"<Unknown index="2" dependencies="" dependenciesKind=""/>"#));
         assert!(x.contains(r#"<Unknown index="3" dependencies="1" dependenciesKind="dependent"/>"#));
+        // Initial unknowns: the declared inputs and every parameter, or every known.
+        let init = &x[x.find("<InitialUnknowns>").unwrap()..];
+        assert!(init.contains(
+            r#"<Unknown index="2" dependencies="1 4" dependenciesKind="dependent dependent"/>"#
+        ));
+        assert!(init.contains(r#"<Unknown index="3"/>"#));
         assert!(x.contains(r#"<Enumeration declaredType="Mode" start="2"/>"#));
         // Outputs are calculated: no start attribute.
         let y = &x[x.find(r#"name="y""#).unwrap()..];

@@ -26,6 +26,28 @@ fn input(name: &'static str, desc: &'static str) -> V {
 /// from the speed command as soon as it is set: direct feedthrough, declared where it is.
 const SPEED_COMMAND: &[&str] = &["motor.speed_command"];
 
+/// Initial values (fmi2ExitInitializationMode, and gets in Initialization Mode) that follow
+/// the parameters only: the arm starts at rest at its start angles, the supply at its start
+/// pressure, every energy at 0. The other outputs' declared inputs: the spools start at their
+/// commands, the chambers hold the arm there (gravity, the loads present, through the spool's
+/// opening), the motor starts at its command. Outputs declaring none (flows, powers, losses,
+/// cavitation) depend on every known.
+const AT_REST: &[&str] = &[];
+const SHOULDER_SPOOL: &[&str] = &["shoulder.valve_command"];
+const ELBOW_SPOOL: &[&str] = &["elbow.valve_command"];
+const SHOULDER_HOLDING: &[&str] = &[
+    "shoulder.valve_command",
+    "hand.force_x",
+    "hand.force_y",
+    "shoulder.external_torque",
+];
+const ELBOW_HOLDING: &[&str] = &[
+    "elbow.valve_command",
+    "hand.force_x",
+    "hand.force_y",
+    "elbow.external_torque",
+];
+
 /// A Real output, computed from the states only unless declared `.depends_on(..)`.
 fn output(name: &'static str, desc: &'static str) -> V {
     V::real(name, desc).output().continuous().depends_on(&[])
@@ -70,41 +92,41 @@ fn declare() -> Vec<V> {
             .unit("rad/s", Some("rpm")).access(field!(m.inputs.speed_command)),
         // ---- outputs of interface.md --------------------------------------------------------
         output("shoulder.angle", "Shoulder joint angle (0 = hanging straight down)")
-            .unit("rad", Some("deg")).get_real(|m| m.y[idx::Q[0]]).from_state(),
+            .unit("rad", Some("deg")).get_real(|m| m.y[idx::Q[0]]).from_state().initial_depends_on(AT_REST),
         output("elbow.angle", "Elbow joint angle (forearm absolute angle = shoulder + elbow)")
-            .unit("rad", Some("deg")).get_real(|m| m.y[idx::Q[1]]).from_state(),
+            .unit("rad", Some("deg")).get_real(|m| m.y[idx::Q[1]]).from_state().initial_depends_on(AT_REST),
         output("shoulder.angular_velocity", "Shoulder joint angular velocity")
-            .unit("rad/s", Some("deg/s")).get_real(|m| m.y[idx::QD[0]]).from_state(),
+            .unit("rad/s", Some("deg/s")).get_real(|m| m.y[idx::QD[0]]).from_state().initial_depends_on(AT_REST),
         output("elbow.angular_velocity", "Elbow joint angular velocity")
-            .unit("rad/s", Some("deg/s")).get_real(|m| m.y[idx::QD[1]]).from_state(),
+            .unit("rad/s", Some("deg/s")).get_real(|m| m.y[idx::QD[1]]).from_state().initial_depends_on(AT_REST),
         output("shoulder.cylinder_position", "Shoulder cylinder rod extension, 0..stroke (slightly outside while an end stop is pressed)")
-            .unit("m", Some("mm")).get_real(|m| m.out.cylinder_position[0]),
+            .unit("m", Some("mm")).get_real(|m| m.out.cylinder_position[0]).initial_depends_on(AT_REST),
         output("elbow.cylinder_position", "Elbow cylinder rod extension, 0..stroke (slightly outside while an end stop is pressed)")
-            .unit("m", Some("mm")).get_real(|m| m.out.cylinder_position[1]),
+            .unit("m", Some("mm")).get_real(|m| m.out.cylinder_position[1]).initial_depends_on(AT_REST),
         output("shoulder.spool_position", "Shoulder valve actual spool position, -1..1")
-            .unit("1", None).get_real(|m| m.y[idx::X[0]]).from_state(),
+            .unit("1", None).get_real(|m| m.y[idx::X[0]]).from_state().initial_depends_on(SHOULDER_SPOOL),
         output("elbow.spool_position", "Elbow valve actual spool position, -1..1")
-            .unit("1", None).get_real(|m| m.y[idx::X[1]]).from_state(),
+            .unit("1", None).get_real(|m| m.y[idx::X[1]]).from_state().initial_depends_on(ELBOW_SPOOL),
         output("shoulder.pressure_a", "Shoulder cylinder piston-side (A) chamber pressure, gauge")
-            .unit("Pa", Some("bar")).get_real(|m| m.pressure(idx::PA[0])).from_state(),
+            .unit("Pa", Some("bar")).get_real(|m| m.pressure(idx::PA[0])).from_state().initial_depends_on(SHOULDER_HOLDING),
         output("shoulder.pressure_b", "Shoulder cylinder rod-side (B) chamber pressure, gauge")
-            .unit("Pa", Some("bar")).get_real(|m| m.pressure(idx::PB[0])).from_state(),
+            .unit("Pa", Some("bar")).get_real(|m| m.pressure(idx::PB[0])).from_state().initial_depends_on(SHOULDER_HOLDING),
         output("elbow.pressure_a", "Elbow cylinder piston-side (A) chamber pressure, gauge")
-            .unit("Pa", Some("bar")).get_real(|m| m.pressure(idx::PA[1])).from_state(),
+            .unit("Pa", Some("bar")).get_real(|m| m.pressure(idx::PA[1])).from_state().initial_depends_on(ELBOW_HOLDING),
         output("elbow.pressure_b", "Elbow cylinder rod-side (B) chamber pressure, gauge")
-            .unit("Pa", Some("bar")).get_real(|m| m.pressure(idx::PB[1])).from_state(),
+            .unit("Pa", Some("bar")).get_real(|m| m.pressure(idx::PB[1])).from_state().initial_depends_on(ELBOW_HOLDING),
         output("shoulder.force", "Shoulder hydraulic force pa*Ap - pb*Ar (positive pushes out)")
-            .unit("N", None).get_real(|m| m.out.force[0]),
+            .unit("N", None).get_real(|m| m.out.force[0]).initial_depends_on(SHOULDER_HOLDING),
         output("elbow.force", "Elbow hydraulic force pa*Ap - pb*Ar (positive pushes out)")
-            .unit("N", None).get_real(|m| m.out.force[1]),
+            .unit("N", None).get_real(|m| m.out.force[1]).initial_depends_on(ELBOW_HOLDING),
         output("supply_pressure", "Supply pressure PS at the valves, gauge")
-            .unit("Pa", Some("bar")).get_real(|m| m.pressure(idx::PS)).from_state(),
+            .unit("Pa", Some("bar")).get_real(|m| m.pressure(idx::PS)).from_state().initial_depends_on(AT_REST),
         output("motor.speed", "Servomotor (and pump) speed")
-            .unit("rad/s", Some("rpm")).get_real(|m| m.y[idx::W]).from_state(),
+            .unit("rad/s", Some("rpm")).get_real(|m| m.y[idx::W]).from_state().initial_depends_on(SPEED_COMMAND),
         output("hydraulic_power", "The paper's metric: supply pressure times the actuators' flows from their motion (Ap*v extending, Ar*|v| retracting), no leakage")
             .unit("W", None).get_real(|m| m.out.powers.hydraulic),
         output("hydraulic_energy", "Integral of hydraulic_power since the start")
-            .unit("J", None).get_real(|m| m.energies().hydraulic),
+            .unit("J", None).get_real(|m| m.energies().hydraulic).initial_depends_on(AT_REST),
         output("valve_power", "Supply pressure times all the flow the valves draw from the supply, leakage included")
             .unit("W", None).get_real(|m| m.out.powers.valve),
         output("pump.power", "Pump hydraulic output power PS*Dp*w (geometric flow; its leakage counts as a loss)")
@@ -115,9 +137,9 @@ fn declare() -> Vec<V> {
             .unit("W", None).get_real(|m| m.out.powers.electrical).depends_on(SPEED_COMMAND),
         // ---- further outputs ----------------------------------------------------------------
         output("shoulder.cylinder_velocity", "Shoulder rod speed (extension positive)")
-            .unit("m/s", Some("mm/s")).get_real(|m| m.out.cylinder_velocity[0]),
+            .unit("m/s", Some("mm/s")).get_real(|m| m.out.cylinder_velocity[0]).initial_depends_on(AT_REST),
         output("elbow.cylinder_velocity", "Elbow rod speed (extension positive)")
-            .unit("m/s", Some("mm/s")).get_real(|m| m.out.cylinder_velocity[1]),
+            .unit("m/s", Some("mm/s")).get_real(|m| m.out.cylinder_velocity[1]).initial_depends_on(AT_REST),
         output("shoulder.valve_flow", "Flow the shoulder valve draws from the supply, leakage included")
             .unit("m3/s", Some("L/min")).get_real(|m| m.out.valve_flow[0]),
         output("elbow.valve_flow", "Flow the elbow valve draws from the supply, leakage included")
@@ -147,27 +169,27 @@ fn declare() -> Vec<V> {
         output("drive.switching_loss", "Inverter switching loss 2 f_sw Ets (|i|/I_ref) (V_bus/V_ref)")
             .unit("W", None).get_real(|m| m.out.drive_losses.switching).depends_on(SPEED_COMMAND),
         output("valve_energy", "Integral of valve_power since the start")
-            .unit("J", None).get_real(|m| m.energies().valve),
+            .unit("J", None).get_real(|m| m.energies().valve).initial_depends_on(AT_REST),
         output("pump.energy", "Integral of pump.power since the start")
-            .unit("J", None).get_real(|m| m.energies().pump),
+            .unit("J", None).get_real(|m| m.energies().pump).initial_depends_on(AT_REST),
         output("relief.energy", "Integral of relief.power since the start")
-            .unit("J", None).get_real(|m| m.energies().relief),
+            .unit("J", None).get_real(|m| m.energies().relief).initial_depends_on(AT_REST),
         output("motor.electrical_energy", "Integral of motor.electrical_power since the start")
-            .unit("J", None).get_real(|m| m.energies().electrical),
+            .unit("J", None).get_real(|m| m.energies().electrical).initial_depends_on(AT_REST),
         output("energy.throttling", "Energy dissipated by throttling in the metering lands since the start")
-            .unit("J", None).get_real(|m| m.energies().throttling),
+            .unit("J", None).get_real(|m| m.energies().throttling).initial_depends_on(AT_REST),
         output("energy.leakage", "Energy dissipated by valve, piston and pump leakage since the start")
-            .unit("J", None).get_real(|m| m.energies().leakage),
+            .unit("J", None).get_real(|m| m.energies().leakage).initial_depends_on(AT_REST),
         output("energy.actuator_work", "Work the oil did on the rods (F*v) since the start")
-            .unit("J", None).get_real(|m| m.energies().actuator),
+            .unit("J", None).get_real(|m| m.energies().actuator).initial_depends_on(AT_REST),
         output("energy.return_line", "Energy dissipated by the return-line back pressure Pr since the start")
-            .unit("J", None).get_real(|m| m.energies().return_line),
+            .unit("J", None).get_real(|m| m.energies().return_line).initial_depends_on(AT_REST),
         output("energy.cavitation", "Work of forming vapour at the cavitation floor since the start")
-            .unit("J", None).get_real(|m| m.energies().cavitation),
+            .unit("J", None).get_real(|m| m.energies().cavitation).initial_depends_on(AT_REST),
         output("energy.stored", "Change of the oil's compression energy (hose and chambers) since the start")
-            .unit("J", None).get_real(|m| m.stored_energy()),
+            .unit("J", None).get_real(|m| m.stored_energy()).initial_depends_on(AT_REST),
         output("energy.balance_residual", "Pump energy minus all its sinks and storage (0 for an exact balance)")
-            .unit("J", None).get_real(|m| m.energy_residual()),
+            .unit("J", None).get_real(|m| m.energy_residual()).initial_depends_on(AT_REST),
         // ---- parameters -------------------------------------------------------------------
         param("relief.cracking_pressure", "Relief valve cracking pressure; the default is VPVC's 100 bar: under FPVC set the controller's fpvc.supply_pressure, 38 bar (the parameter set arm_pair_fpvc.ssv beside the FMUs), else its valve loops limit-cycle")
             .unit("Pa", Some("bar")).min(500000.0).max(100000000.0).access(field!(m.params.supply.cracking_pressure)),
@@ -282,15 +304,15 @@ fn declare() -> Vec<V> {
         input("elbow.external_torque", "External torque on the elbow joint, positive towards a positive elbow angle")
             .unit("N.m", None).access(field!(m.inputs.loads.joint_torque[1])),
         output("hand.position_x", "Hand point x in the world frame (origin on the shoulder axis, x horizontal)")
-            .unit("m", Some("mm")).get_real(|m| m.out.hand_position[0]),
+            .unit("m", Some("mm")).get_real(|m| m.out.hand_position[0]).initial_depends_on(AT_REST),
         output("hand.position_y", "Hand point y in the world frame (vertically up; -upper_arm.length - forearm.length hanging straight down)")
-            .unit("m", Some("mm")).get_real(|m| m.out.hand_position[1]),
+            .unit("m", Some("mm")).get_real(|m| m.out.hand_position[1]).initial_depends_on(AT_REST),
         output("hand.velocity_x", "Hand point velocity, world frame x")
-            .unit("m/s", Some("mm/s")).get_real(|m| m.out.hand_velocity[0]),
+            .unit("m/s", Some("mm/s")).get_real(|m| m.out.hand_velocity[0]).initial_depends_on(AT_REST),
         output("hand.velocity_y", "Hand point velocity, world frame y")
-            .unit("m/s", Some("mm/s")).get_real(|m| m.out.hand_velocity[1]),
+            .unit("m/s", Some("mm/s")).get_real(|m| m.out.hand_velocity[1]).initial_depends_on(AT_REST),
         output("energy.external_work", "Work the external loads (hand force, joint torques) did on the arm since the start")
-            .unit("J", None).get_real(|m| m.energies().external),
+            .unit("J", None).get_real(|m| m.energies().external).initial_depends_on(AT_REST),
         // The arm's energy balance (locals: the agreed load outputs are the five above).
         local("energy.friction", "Energy the cylinders' friction dissipated since the start")
             .unit("J", None).get_real(|m| m.energies().friction),

@@ -68,3 +68,34 @@ fn the_motor_torque_follows_the_speed_command_without_a_step() {
     }
     assert!(!seen.iter().any(|(o, _)| o.ends_with(".angle")), "{seen:?}");
 }
+
+/// Models in Initialization Mode: as instantiated, and with commands, loads and joint
+/// torques set (each dependency shows in one of them at least).
+fn initial_states() -> Vec<(Plant, f64)> {
+    let rest = Plant::new();
+    let mut commanded = rest.clone();
+    commanded.inputs.speed_command = 150.0;
+    commanded.inputs.valve_command = [0.4, -0.3];
+    commanded.inputs.loads.hand_force = [30.0, -45.0];
+    commanded.inputs.loads.joint_torque = [1.5, 2.0];
+    vec![(rest, 0.0), (commanded, 0.0)]
+}
+
+#[test]
+fn declared_initial_dependencies_are_the_computed_ones() {
+    feedthrough::check_initial_declared(&initial_states(), true).unwrap();
+}
+
+#[test]
+fn the_initial_angles_and_supply_follow_the_parameters_only() {
+    // What breaks a master's initial algebraic loop through the controller, which reads
+    // them: neither a command nor a load moves them in Initialization Mode.
+    let seen: Vec<_> = initial_states()
+        .iter()
+        .flat_map(|(m, t)| feedthrough::observed_initial(m, *t))
+        .collect();
+    for out in ["shoulder.angle", "elbow.angle", "supply_pressure"] {
+        assert!(seen.iter().all(|(o, _)| *o != out), "{out}: {seen:?}");
+    }
+    assert!(seen.contains(&("shoulder.pressure_a", "shoulder.valve_command")));
+}

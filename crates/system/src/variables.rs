@@ -168,6 +168,7 @@ fn exposed<P: Part>(
         initial: v.initial,
         kind,
         depends_on,
+        initial_depends_on: None,
     }
 }
 
@@ -196,6 +197,7 @@ fn system_input<M>(j: usize, name: &'static str, v: &Variable<M>) -> Variable<Ar
             from_state: false,
         }),
         depends_on: None,
+        initial_depends_on: None,
     }
 }
 
