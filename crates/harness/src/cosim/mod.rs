@@ -37,7 +37,8 @@
 //! The loop is the generic one of [`system`] (N components, Gauss-Seidel in dependency order,
 //! below); the pair is its 2-component case ([`CoSim`]), an SSP another ([`crate::ssp`]).
 //!
-//! Files: `system.rs` the N-component loop and its setup (`system/access.rs` its accessors), `order.rs` its order from the model
+//! Files: `system.rs` the N-component loop and its setup (`system/build.rs` its construction
+//! and initialisation, `system/access.rs` its accessors), `order.rs` its order from the model
 //! structures (and the refusal of an algebraic loop), `side.rs` one instance's buffers,
 //! `pair.rs` the pair's [`Setup`] as a system, `master.rs` [`CoSim`], `run.rs` the recording run.
 
