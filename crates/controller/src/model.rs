@@ -1,4 +1,6 @@
-//! The controller: its state, its sampling, and the [`CoSimModel`] implementation.
+//! The controller: its state and its sampling; the control law at an instant is in
+//! `model/law.rs`, the [`CoSimModel`] implementation in `model/cosim.rs`, the checks of a
+//! restored state and of the parameters in `model/checks.rs`.
 //!
 //! Sampling: sample instants `t_k = t0 + k Ts` (integer counter k, no float accumulation).
 //! At an instant the outputs are `f(discrete states, current inputs)` and are held until the
@@ -18,19 +20,16 @@
 //! demand as set. With n = 1 (steps up to Ts) the ramp is the demand itself.
 
 use crate::demand_filter::{DemandFilter, Discretisation};
-use crate::feedback::{motor_speed_command, ValveCommand, ValvePi};
-use crate::feedforward::{self, AxisDemand};
-use crate::fpvc;
+use crate::feedback::{ValveCommand, ValvePi};
 use crate::kinematics::JointKinematics;
-use crate::load_estimate::{self, LoadEstimate};
-use crate::load_prediction::{cylinder_forces, HAND_FORCE_LIMIT};
+use crate::load_estimate::LoadEstimate;
+use crate::load_prediction::HAND_FORCE_LIMIT;
 use crate::memo::Memos;
-use crate::params::{Mode, Params, PiGains, JOINTS};
+use crate::params::{Params, PiGains, JOINTS};
 use crate::pending::Pending;
 use crate::pressure_rate::PressureRate;
-use arm_model::{Body, Pose};
 use fmi_export::CoSimModel;
-use model_description::{Kind, ModelInfo, Variable};
+use model_description::Kind;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 use std::sync::OnceLock;
@@ -41,6 +40,10 @@ use crate::variables::INFO;
 
 // The checks of a restored state and of the parameters.
 mod checks;
+// The FMI co-simulation trait on the controller.
+mod cosim;
+// The control law at a sample instant.
+mod law;
 
 /// Relative tolerance (in sample periods) for deciding that a time is a sample instant.
 const INSTANT_TOLERANCE: f64 = 1e-9;
@@ -265,167 +268,6 @@ impl Controller {
         INSTANT_TOLERANCE * self.params.sample_period
     }
 
-    /// The control law at the current states and the inputs at time `t`.
-    fn evaluate(&self, t: f64) -> Evaluation {
-        let k = &self.kinematics;
-        let p = &self.params;
-        let InputsAt {
-            demand,
-            compared,
-            measured,
-            hand_force,
-        } = self.inputs_at(t);
-        let q = [self.filters[0].angle(), self.filters[1].angle()];
-        let qd = [self.filters[0].velocity(), self.filters[1].velocity()];
-        let qdd = [
-            self.filters[0].acceleration(),
-            self.filters[1].acceleration(),
-        ];
-        // The feedback error is taken against the raw demand (what tracking is judged
-        // against); the feed-forward comes from the filtered one.
-        let errors = [
-            k[0].position(compared[0]) - k[0].position(measured[0]),
-            k[1].position(compared[1]) - k[1].position(measured[1]),
-        ];
-        let h = &p.hydraulics;
-        let le = &p.load_estimate;
-        // With the estimate on, the prediction allows for the estimated force too, and the
-        // estimator measures what the known one leaves unexplained (load_estimate.rs).
-        let (predicted_arm, predicted_hand_force, load_raw) = if le.enabled {
-            let a = self.load_estimate.apply(&load_estimate::Instant {
-                params: le,
-                arm: &p.arm,
-                hydraulics: h,
-                kinematics: k,
-                measured,
-                qd,
-                qdd,
-                known_force: hand_force,
-                pressures: self.inputs.pressures,
-                integrals: [self.pi[0].integral, self.pi[1].integral],
-                master: match self.outputs.master_actuator {
-                    1 => Some(0),
-                    2 => Some(1),
-                    _ => None,
-                },
-            });
-            (a.arm, a.hand_force, a.raw)
-        } else {
-            (p.arm, hand_force, None)
-        };
-        // one pose for the levers and the dynamics (two sin_cos; angle sums for the rest)
-        let pose = Pose::new(q);
-        let dxp_dq = [k[0].dxp_dq_at(pose.joint[0]), k[1].dxp_dq_at(pose.joint[1])];
-        let body = self
-            .memos
-            .body
-            .get([predicted_arm.eps_m1], || Body::new(predicted_arm))
-            .with_params(predicted_arm);
-        let force = cylinder_forces(
-            &body,
-            h.cylinder_damping,
-            &pose,
-            qd,
-            qdd,
-            dxp_dq,
-            predicted_hand_force,
-        );
-        let v = [dxp_dq[0] * qd[0], dxp_dq[1] * qd[1]];
-        let gains = p.gains();
-
-        let mut out = Outputs {
-            force_prediction: force,
-            velocity_demand: v,
-            angle_demand_filtered: q,
-            angle_demand_filtered_velocity: qd,
-            angle_demand_filtered_acceleration: qdd,
-            position_error: errors,
-            load_estimate_force: self.load_estimate.force,
-            load_estimate_mass: self.load_estimate.payload_mass(p.arm.g),
-            ..Outputs::default()
-        };
-        let valves = match p.mode {
-            Mode::Fpvc => {
-                let c = fpvc::command(p, &self.pi, errors);
-                out.motor_speed_command = c.motor_speed;
-                out.motor_speed_feedforward = c.motor_speed;
-                out.supply_pressure_prediction = c.supply_pressure;
-                out.master_actuator = 0;
-                c.valves
-            }
-            Mode::Vpvc => {
-                let demands = [
-                    AxisDemand {
-                        v: v[0],
-                        force: force[0],
-                    },
-                    AxisDemand {
-                        v: v[1],
-                        force: force[1],
-                    },
-                ];
-                let (acts, pressures) = (h.actuators(), h.pressures());
-                let pred = feedforward::predict(
-                    &acts,
-                    &pressures,
-                    &demands,
-                    p.supply_pressure_floor,
-                    p.supply_pressure_margin,
-                    p.rest_speed,
-                    p.supply_pressure_max,
-                );
-                let ps = pred.supply_pressure;
-                let (ts, tau) = (p.sample_period, p.supply_pressure_rate_time_constant);
-                let decay = self
-                    .memos
-                    .rate_decay
-                    .get([ts, tau], || PressureRate::decay(ts, tau));
-                let rate = self
-                    .pressure_rate
-                    .estimate_with(ps, ts, decay, p.supply_pressure_max);
-                let leakage = h.leakage_coefficient * ps;
-                let w_ff = feedforward::motor_speed(
-                    rate,
-                    h.supply_stiffness(),
-                    pred.total_flow(),
-                    leakage,
-                    h.pump_displacement,
-                    p.max_motor_speed,
-                );
-                let valves = [
-                    self.pi[0].command(pred.openings[0], &gains[0], errors[0]),
-                    self.pi[1].command(pred.openings[1], &gains[1], errors[1]),
-                ];
-                // The motor P term acts through the pressure-setting axis, also at rest,
-                // where it makes up for what the leakage estimate misses.
-                let j = pred.pressure_setter;
-                out.motor_speed_command = motor_speed_command(
-                    w_ff,
-                    p.motor_kp,
-                    errors[j],
-                    valves[j].command,
-                    p.max_motor_speed,
-                );
-                out.motor_speed_feedforward = w_ff;
-                out.valve_feedforward = pred.openings;
-                out.supply_pressure_prediction = ps;
-                out.supply_pressure_rate = rate;
-                out.leakage_flow = leakage;
-                out.master_actuator = pred.master().map_or(0, |j| j as i32 + 1);
-                valves
-            }
-        };
-        out.valve_command = [valves[0].command, valves[1].command];
-        Evaluation {
-            outputs: out,
-            demand,
-            errors,
-            valves,
-            gains,
-            load_raw,
-        }
-    }
-
     /// Process the pending sample instant, sample `j` of the `n` in this step whose filter
     /// ramps start at `ramp_start`: outputs, then advance every state by Ts.
     /// With `kept`, the evaluation calculate_values kept of it, if any, read in place.
@@ -497,94 +339,6 @@ impl Controller {
     /// The cylinder kinematics in use.
     pub fn kinematics(&self) -> &[JointKinematics; 2] {
         &self.kinematics
-    }
-}
-
-impl CoSimModel for Controller {
-    fn info() -> &'static ModelInfo {
-        &INFO
-    }
-
-    fn variables() -> &'static [Variable<Self>] {
-        crate::variables::table()
-    }
-
-    fn guid() -> &'static str {
-        static GUID: OnceLock<String> = OnceLock::new();
-        GUID.get_or_init(|| model_description::guid(Self::info(), Self::variables()))
-    }
-
-    fn new() -> Self {
-        Controller::with(Params::default(), crate::variables::start_inputs(), 0.0)
-    }
-
-    fn setup_experiment(&mut self, start_time: f64, _tolerance: Option<f64>) {
-        self.start_time = start_time;
-        self.communication_point = start_time;
-    }
-
-    fn step_warnings(&self, h: f64) -> u32 {
-        let held = (0..2).any(|i| !self.input_derivatives[i].active);
-        let long = h > self.params.sample_period + self.tolerance();
-        if long && held && self.params.mode == Mode::Vpvc {
-            WARN_HELD_DEMAND
-        } else {
-            0
-        }
-    }
-
-    fn warning_text(&self, _bit: u32) -> String {
-        format!(
-            "a communication step spans several sample periods (sample_period = {:e} s) and the \
-             demands came without derivatives: the demand filter is fed a ramp from the last \
-             demand to the new one over each such step (late by the step less one sample period). \
-             For tracking as at steps of one sample period, give the demands' first derivatives \
-             with fmi2SetRealInputDerivatives. Said once per instance.",
-            self.params.sample_period
-        )
-    }
-
-    fn exit_initialization(&mut self, start_time: f64) -> Result<(), String> {
-        self.check_parameters()?;
-        self.kinematics = JointKinematics::of(&self.params.mounts)?;
-        self.memos = Memos::default();
-        self.initialise(start_time);
-        Ok(())
-    }
-
-    fn calculate_values(&mut self, time: f64) {
-        if (time - self.next_sample_time()).abs() <= self.tolerance() {
-            let ev = self.evaluate(time);
-            self.outputs = ev.outputs;
-            self.pending.keep(self.next_sample, ev);
-        }
-    }
-
-    /// A deserialized state must hold only finite numbers and valid parameters (found by
-    /// fuzzing fmi2DeSerializeFMUstate: NaN fields stepped into NaN outputs). Parameters
-    /// first, so that a bad one is named by its FMI name rather than its field path.
-    fn check_state(&self) -> Result<(), String> {
-        self.check_parameters()?;
-        if JointKinematics::of(&self.params.mounts)? != self.kinematics {
-            return Err("the cylinder kinematics of the FMU state do not follow its mounting parameters (model.<joint>.mount.*, model.<joint>.cylinder.*): inconsistent FMU state".into());
-        }
-        fmi_export::finite::all_finite(self)?;
-        self.check_reachable()
-    }
-
-    fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
-        self.advance(t, h, false, true)
-    }
-
-    /// do_step_current evaluates each instant it processes (or takes calculate_values'
-    /// evaluation of the first, when nothing was set since), and leaves the pending one at its
-    /// end to calculate_values: a master sets the inputs there before it reads the commands
-    /// (direct feedthrough), so an evaluation from the inputs of the step's start would be
-    /// thrown away.
-    const STEP_DEFERS_VALUES: bool = true;
-
-    fn do_step_current(&mut self, t: f64, h: f64, current: bool) -> Result<(), String> {
-        self.advance(t, h, current, false)
     }
 }
 
