@@ -108,19 +108,21 @@ def test_the_pair_parameter_sets_validate_and_initialise_both_fmus(controller, p
     values = {p.name: p for p in ps.parameters}
     assert set(values) == {"controller.mode", "plant.relief.cracking_pressure"}
     mode = values["controller.mode"]
-    assert (mode.type, mode.value) == ("Enumeration", pairing.upper())
+    # An Integer, the value of the controller's Mode item (fmpy and OMSimulator set an
+    # Integer on the Enumeration variable; neither can set an ssv:Enumeration).
+    items = {i.name: int(i.value) for t in controller.md.typeDefinitions if t.name == "Mode" for i in t.items}
+    assert (mode.type, int(mode.value)) == ("Integer", items[pairing.upper()])
     relief = values["plant.relief.cracking_pressure"]
     assert relief.type == "Real" and relief.unit == plant.var["relief.cracking_pressure"].unit
     expected = float(controller.var["fpvc.supply_pressure" if pairing == "fpvc" else "vpvc.supply_pressure_max"].start)
     assert float(relief.value) == expected
-    # Applied, both FMUs initialise: the enumeration item through the controller's type.
-    items = {i.name: int(i.value) for t in controller.md.typeDefinitions if t.name == "Mode" for i in t.items}
+    # Applied, both FMUs initialise.
     c, p = controller.slave("c"), plant.slave("p")
-    c.setInteger([controller.vr["mode"]], [items[mode.value]])
+    c.setInteger([controller.vr["mode"]], [int(mode.value)])
     p.setReal([plant.vr["relief.cracking_pressure"]], [float(relief.value)])
     initialise(c)
     initialise(p)
-    assert c.getInteger([controller.vr["mode"]]) == [items[mode.value]]
+    assert c.getInteger([controller.vr["mode"]]) == [int(mode.value)]
     for s in (c, p):
         s.terminate()
         s.freeInstance()

@@ -10,8 +10,8 @@ How fmpy's simple master relates to the harness's (fmpy 0.3.32, ssp/simulation.p
 - every connector starts at 0 and the FMUs leave initialisation with no input set, so on the
   first step the controller sees angles 0 and the plant valve commands 0;
 - its row at `time` t_k holds the values after the step, at t_k + h;
-- it does not apply the SSD's parameter bindings: a set is passed as `parameter_set`, and it
-  sets an ssv:Enumeration with int(value), so the item name is replaced by its value here.
+- it does not apply the SSD's parameter bindings: a set is passed as `parameter_set` (the
+  mode is an ssv:Integer, its item's value, which fmpy sets as written).
 For this loop the zero start decides: the controller, seeing both joints at 0 rad (the elbow
 starts at 90 deg), saturates both valves on the first step, and the arm is thrown to the end of
 its travel, where it stays, while the harness (`harness ssp` on the same archive, run by
@@ -42,7 +42,7 @@ NS = {
     "oms": OMS,
 }
 # The harness's run (xtask SSP_RUN): FPVC set, constant demands, 3 s at the SSD's 1 ms step.
-DEMANDS = {"shoulder.angle_demand": -0.5, "elbow.angle_demand": 1.2}
+DEMANDS = {"shoulder_angle_demand": -0.5, "elbow_angle_demand": 1.2}
 STOP = 3.0
 
 
@@ -85,8 +85,9 @@ def test_the_ssd_wires_the_pair_and_carries_the_oms_annotation():
     inputs = [v.name for v in md.modelVariables if v.causality == "input"]
     fed = [c[3] for c in cons if c[2] == "controller"]
     assert sorted(fed) == sorted(n for n in inputs if not n.startswith("hand."))
-    assert (None, "shoulder.angle_demand", "controller", "shoulder.angle_demand") in cons
-    assert all(a == c or a is None for (_, a, _, c) in cons), "connected by name"
+    # The system's inputs carry no dot (OMSimulator reads a dotted one as an element's).
+    assert (None, "shoulder_angle_demand", "controller", "shoulder.angle_demand") in cons
+    assert all(a == c for (e, a, _, c) in cons if e is not None), "connected by name"
     # The vendor annotation, in OMSimulator's namespace, at the controller's sample period.
     fsm = system.find(
         "ssd:Annotations/ssc:Annotation[@type='org.openmodelica']"
@@ -102,13 +103,10 @@ def test_the_ssd_wires_the_pair_and_carries_the_oms_annotation():
 
 
 def _fpvc_set():
-    """The FPVC set as fmpy reads it, its enumeration item replaced by its value."""
+    """The FPVC set as fmpy reads it: applied as written."""
     ps = read_ssv(str(SSP), resource="resources/arm_pair_fpvc.ssv")
-    md = read_model_description(str(FMU_DIR / "arm_controller.fmu"))
-    for p in ps.parameters:
-        if p.type == "Enumeration":
-            var = next(v for v in md.modelVariables if "controller." + v.name == p.name)
-            p.value = next(i.value for i in var.declaredType.items if i.name == p.value)
+    mode = next(p for p in ps.parameters if p.name == "controller.mode")
+    assert (mode.type, mode.value) == ("Integer", "1")
     return ps
 
 
@@ -154,7 +152,7 @@ def test_fmpy_ssp_master_relates_to_the_harness_as_documented():
     n = int(round(STOP / 1e-3))
     assert len(ref["time"]) == n + 1
     for joint, demand in DEMANDS.items():
-        j = joint.split(".")[0]
+        j = joint.split("_")[0]
         ours = ref[f"plant.{j}.angle"]
         assert abs(ours[-1] - demand) < 0.01, (joint, ours[-1])
         # Row 0 of fmpy is the point t = h, after a step with every connector at 0: the

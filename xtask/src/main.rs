@@ -431,9 +431,9 @@ const SSP_RUN: &[&str] = &[
     "--parameter-set",
     "arm_pair_fpvc",
     "--input",
-    "shoulder.angle_demand=-0.5",
+    "shoulder_angle_demand=-0.5",
     "--input",
-    "elbow.angle_demand=1.2",
+    "elbow_angle_demand=1.2",
     "--stop",
     "3",
 ];

@@ -5,11 +5,13 @@
 //!   (`resources/arm_controller.fmu`) and `plant` (`resources/arm_plant.fmu`), listed in the
 //!   order the harness steps them; a connector for every input and output of each, and for the
 //!   parameters the parameter sets bind; connections by name as the harness wires the pair (each
-//!   controller input <- the plant output of the same name and back); the demands
-//!   (`shoulder.angle_demand`, `elbow.angle_demand`) as system input connectors; the VPVC set
-//!   bound at system level; a default experiment; OMSimulator's vendor annotation
-//!   (`org.openmodelica`, a fixed-step master at the controller's sample period), which
-//!   OMSimulator needs to import the system as a co-simulation and other tools ignore;
+//!   controller input <- the plant output of the same name and back); the demands as system
+//!   input connectors `shoulder_angle_demand`, `elbow_angle_demand` (no dot: see [`DEMANDS`]);
+//!   the VPVC set bound at system level; a default experiment; OMSimulator's vendor
+//!   annotations (`org.openmodelica`: a fixed-step master at the controller's sample period,
+//!   which OMSimulator needs to import the system as a co-simulation, and the default
+//!   experiment's result settings, without which it warns of "deprecated content"), which
+//!   other tools ignore;
 //! - `resources/arm_pair_fpvc.ssv`, `resources/arm_pair_vpvc.ssv`: the paper's pairings
 //!   (module `ssv`), the same text as the files beside the FMUs.
 //!
@@ -26,8 +28,13 @@ use std::path::{Path, PathBuf};
 
 pub const FILE: &str = "arm_loop.ssp";
 const SYSTEM: &str = "arm_loop";
-/// The controller's inputs that the system's connectors drive.
-const DEMANDS: [&str; 2] = ["shoulder.angle_demand", "elbow.angle_demand"];
+/// The controller's inputs that the system's connectors drive, and those connectors' names:
+/// no dot, since OMSimulator reads a dotted connector name as `<element>.<connector>` and
+/// refused the connection from the system ("Causality mismatch").
+const DEMANDS: [(&str, &str); 2] = [
+    ("shoulder.angle_demand", "shoulder_angle_demand"),
+    ("elbow.angle_demand", "elbow_angle_demand"),
+];
 /// The parameter set the SSD binds (the FMUs' own defaults are VPVC's).
 const DEFAULT_SET: &str = "arm_pair_vpvc";
 /// The default experiment's stop time, s: long enough to settle on a step of demand.
@@ -133,20 +140,20 @@ pub fn ssd(controller: &Component, plant: &Component) -> Result<String> {
     // Connections by name, as the harness wires the pair; the demands from the system.
     let mut connections = String::new();
     let mut system_connectors = String::new();
-    for demand in DEMANDS {
+    for (demand, system_input) in DEMANDS {
         if causality(c, demand) != "input" {
             return Err(format!("the controller has no input {demand}"));
         }
         connector(
             &mut system_connectors,
             "      ",
-            demand,
+            system_input,
             "input",
             &type_element(c, demand)?,
         );
         let _ = writeln!(
             connections,
-            "      <ssd:Connection startConnector=\"{demand}\" endElement=\"controller\" endConnector=\"{demand}\"/>"
+            "      <ssd:Connection startConnector=\"{system_input}\" endElement=\"controller\" endConnector=\"{demand}\"/>"
         );
     }
     for (from, fd, to, td) in [("plant", p, "controller", c), ("controller", c, "plant", p)] {
@@ -239,7 +246,15 @@ pub fn ssd(controller: &Component, plant: &Component) -> Result<String> {
       </ssc:Annotation>
     </ssd:Annotations>
   </ssd:System>
-{defs}  <ssd:DefaultExperiment startTime="0.0" stopTime="{STOP_TIME}"/>
+{defs}  <ssd:DefaultExperiment startTime="0.0" stopTime="{STOP_TIME}">
+    <ssd:Annotations>
+      <ssc:Annotation type="org.openmodelica">
+        <oms:Annotations>
+          <oms:SimulationInformation resultFile="{SYSTEM}_res.mat" loggingInterval="0" bufferSize="1"/>
+        </oms:Annotations>
+      </ssc:Annotation>
+    </ssd:Annotations>
+  </ssd:DefaultExperiment>
 </ssd:SystemStructureDescription>
 "#
     ))
@@ -324,7 +339,9 @@ mod tests {
         for want in [
             r#"<ssd:Connection startElement="plant" startConnector="shoulder.angle" endElement="controller" endConnector="shoulder.angle"/>"#,
             r#"<ssd:Connection startElement="controller" startConnector="u" endElement="plant" endConnector="u"/>"#,
-            r#"<ssd:Connection startConnector="elbow.angle_demand" endElement="controller" endConnector="elbow.angle_demand"/>"#,
+            r#"<ssd:Connection startConnector="elbow_angle_demand" endElement="controller" endConnector="elbow.angle_demand"/>"#,
+            r#"<ssd:Connector name="elbow_angle_demand" kind="input"><ssc:Real unit="rad"/></ssd:Connector>"#,
+            r#"<oms:SimulationInformation resultFile="arm_loop_res.mat" loggingInterval="0" bufferSize="1"/>"#,
             r#"<ssd:Connector name="mode" kind="parameter"><ssc:Enumeration name="Mode"/></ssd:Connector>"#,
             r#"<ssd:Connector name="relief.cracking_pressure" kind="parameter"><ssc:Real unit="Pa"/></ssd:Connector>"#,
             r#"<oms:FixedStepMaster description="oms-ma" stepSize="0.001" relativeTolerance="0.0001"/>"#,

@@ -5,6 +5,10 @@
 //! default 100 bar FPVC limit-cycles), VPVC's ceiling `vpvc.supply_pressure_max` (100 bar).
 //! Parameter names are `controller.<variable>` and `plant.<variable>`, the components'
 //! names in the harness (bind the set at system level, or per component with that prefix).
+//! The mode is written as `ssv:Integer`, its item's value, the item named in the parameter's
+//! description: fmpy sets an `ssv:Enumeration` with `int()` of the item's name (and fails),
+//! OMSimulator's importer refuses one (`Unknown ParameterBinding-type`); both set an
+//! Integer on the Enumeration variable, as the harness does.
 
 use crate::Result;
 use quick_xml::escape::escape;
@@ -144,9 +148,14 @@ pub(crate) fn parameter_set(
         .enumerations
         .get(mode_type)
         .ok_or_else(|| format!("no enumeration type {mode_type}"))?;
-    if !items.iter().any(|i| i.0 == item) {
+    let Some((_, item_value)) = items.iter().find(|i| i.0 == item) else {
         return Err(format!("{mode_type} has no item {item}"));
-    }
+    };
+    let listing = items
+        .iter()
+        .map(|(n, v)| format!("{v} {n}"))
+        .collect::<Vec<_>>()
+        .join(", ");
     let from = controller.variable(source)?;
     let relief = plant.variable(RELIEF)?;
     let unit = relief.get("unit").ok_or("the plant's relief has no unit")?;
@@ -173,31 +182,17 @@ pub(crate) fn parameter_set(
         .iter()
         .map(|(k, v)| format!(" {k}=\"{}\"", escape(v)))
         .collect();
-    let items: String = items
-        .iter()
-        .map(|(n, v)| {
-            format!(
-                "      <ssc:Item name=\"{}\" value=\"{}\"/>\n",
-                escape(n),
-                escape(v)
-            )
-        })
-        .collect();
     Ok(format!(
         r#"<?xml version="1.0" encoding="UTF-8"?>
 <ssv:ParameterSet xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" version="1.0" name="{name}" description="The paper's {item} pairing of arm_controller.fmu (component controller) and arm_plant.fmu (component plant): the plant's relief at the controller's {source}" generationTool="cargo xtask fmu">
   <ssv:Parameters>
-    <ssv:Parameter name="controller.{MODE}">
-      <ssv:Enumeration value="{item}" name="{mode_type}"/>
+    <ssv:Parameter name="controller.{MODE}" description="{item}: the value of item {item} of the controller's enumeration {mode_type} ({listing})">
+      <ssv:Integer value="{item_value}"/>
     </ssv:Parameter>
     <ssv:Parameter name="plant.{RELIEF}">
       <ssv:Real value="{value}" unit="{unit}"/>
     </ssv:Parameter>
   </ssv:Parameters>
-  <ssv:Enumerations>
-    <ssc:Enumeration name="{mode_type}">
-{items}    </ssc:Enumeration>
-  </ssv:Enumerations>
   <ssv:Units>
     <ssc:Unit name="{unit}">
       <ssc:BaseUnit{base}/>
@@ -206,6 +201,8 @@ pub(crate) fn parameter_set(
 </ssv:ParameterSet>
 "#,
         mode_type = escape(mode_type),
+        listing = escape(&listing),
+        item_value = escape(item_value),
         unit = escape(unit),
     ))
 }
@@ -261,16 +258,13 @@ mod tests {
     fn the_pairing_takes_its_values_from_the_descriptions() {
         let c = read(CONTROLLER).unwrap();
         let s = parameter_set("p", "FPVC", "fpvc.supply_pressure", &c, &plant("5e5")).unwrap();
-        assert!(
-            s.contains(r#"<ssv:Enumeration value="FPVC" name="Mode"/>"#),
-            "{s}"
-        );
+        assert!(s.contains(r#"<ssv:Integer value="1"/>"#), "{s}");
+        assert!(s.contains(r#"description="FPVC: the value of item FPVC of the controller's enumeration Mode (1 FPVC, 2 VPVC)""#), "{s}");
         assert!(
             s.contains(r#"<ssv:Real value="3800000" unit="Pa"/>"#),
             "{s}"
         );
         assert!(s.contains(r#"<ssc:BaseUnit kg="1" m="-1" s="-2"/>"#), "{s}");
-        assert!(s.contains(r#"<ssc:Item name="VPVC" value="2"/>"#), "{s}");
         // A pairing the plant would refuse, or an item the controller lacks, is no file.
         let e = parameter_set("p", "FPVC", "fpvc.supply_pressure", &c, &plant("5e6"));
         assert!(e.unwrap_err().contains("outside the range"));

@@ -72,8 +72,8 @@ pub enum Command {
         /// A constant for a system input connector (repeatable); unset ones are 0.
         #[arg(long, value_name = "NAME=VALUE")]
         input: Vec<String>,
-        /// Drive the system inputs `<joint>.angle_demand` with this scenario's demands
-        /// (a file or a built-in name).
+        /// Drive the system inputs `<joint>_angle_demand` (or `<joint>.angle_demand`) with
+        /// this scenario's demands (a file or a built-in name).
         #[arg(long, value_name = "SCENARIO")]
         demands: Option<String>,
         /// Output folder.
@@ -458,6 +458,7 @@ pub fn main_with(cli: Cli) -> Result<()> {
                     Ok((n.to_string(), v.trim().parse::<f64>().map_err(|_| bad())?))
                 })
                 .collect::<Result<Vec<_>>>()?;
+            let ssp = crate::ssp::load(&file)?;
             let signals = match &demands {
                 Some(s) => {
                     let s = resolve(s)?;
@@ -467,13 +468,12 @@ pub fn main_with(cli: Cli) -> Result<()> {
                         .map(|(j, d)| {
                             let f: std::sync::Arc<dyn crate::cosim::TimeFunction> =
                                 std::sync::Arc::new(d.clone());
-                            (format!("{j}.angle_demand"), f)
+                            (ssp.demand_input(j), f)
                         })
                         .collect()
                 }
                 None => Vec::new(),
             };
-            let ssp = crate::ssp::load(&file)?;
             let opts = crate::ssp::Options {
                 stop,
                 step,

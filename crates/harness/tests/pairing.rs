@@ -83,8 +83,8 @@ type Parameter = (String, String, Option<String>);
 
 struct ParameterSet {
     parameters: BTreeMap<String, Parameter>,
-    /// Enumeration item name -> value.
-    items: BTreeMap<String, i32>,
+    /// Parameter name -> its description.
+    descriptions: BTreeMap<String, String>,
     /// Units the file defines.
     units: Vec<String>,
 }
@@ -95,7 +95,7 @@ fn read_ssv(name: &str) -> ParameterSet {
         .unwrap_or_else(|e| panic!("{}: {e} (written by `cargo xtask fmu`)", path.display()));
     let mut set = ParameterSet {
         parameters: BTreeMap::new(),
-        items: BTreeMap::new(),
+        descriptions: BTreeMap::new(),
         units: vec![],
     };
     let mut reader = Reader::from_str(&xml);
@@ -109,15 +109,16 @@ fn read_ssv(name: &str) -> ParameterSet {
                         .map(|a| a.unescape_value().unwrap().into_owned())
                 };
                 match e.name().as_ref() {
-                    b"ssv:Parameter" => parameter = attr("name"),
+                    b"ssv:Parameter" => {
+                        parameter = attr("name");
+                        if let Some(d) = attr("description") {
+                            set.descriptions.insert(parameter.clone().unwrap(), d);
+                        }
+                    }
                     b"ssv:Real" | b"ssv:Enumeration" | b"ssv:Integer" | b"ssv:Boolean" => {
                         let kind = String::from_utf8_lossy(e.local_name().as_ref()).into_owned();
                         let p = (kind, attr("value").unwrap(), attr("unit"));
                         set.parameters.insert(parameter.clone().unwrap(), p);
-                    }
-                    b"ssc:Item" => {
-                        let value = attr("value").unwrap().parse().unwrap();
-                        set.items.insert(attr("name").unwrap(), value);
                     }
                     b"ssc:Unit" => set.units.push(attr("name").unwrap()),
                     _ => {}
@@ -156,12 +157,19 @@ fn the_parameter_sets_beside_the_fmus_are_the_harness_pairing() {
     ] {
         let set = read_ssv(file);
         assert_eq!(set.parameters.len(), 2, "{file}");
-        let (kind, item, _) = &set.parameters["controller.mode"];
+        // An Integer, the item's value (fmpy and OMSimulator cannot set an ssv:Enumeration),
+        // the item named in the description.
+        let (kind, value, _) = &set.parameters["controller.mode"];
+        assert_eq!(kind, "Integer", "{file}");
         assert_eq!(
-            (kind.as_str(), item.as_str()),
-            ("Enumeration", mode.label())
+            value.parse::<i32>().unwrap(),
+            mode.enumeration_value(),
+            "{file}"
         );
-        assert_eq!(set.items[item], mode.enumeration_value(), "{file}");
+        assert!(
+            set.descriptions["controller.mode"].starts_with(&format!("{}: ", mode.label())),
+            "{file}"
+        );
         let (kind, value, unit) = &set.parameters["plant.relief.cracking_pressure"];
         assert_eq!(kind, "Real");
         assert_eq!(value.parse::<f64>().unwrap(), relief, "{file}");

@@ -56,7 +56,7 @@ fn the_order_is_the_data_flow_not_the_listing() {
     let opts = Options {
         stop: Some(1.0),
         parameter_set: Some("arm_pair_fpvc".into()),
-        inputs: vec![("shoulder.angle_demand".into(), -0.5)],
+        inputs: vec![("shoulder_angle_demand".into(), -0.5)],
         ..Options::default()
     };
     let s = ssp::load(&swapped).unwrap();
@@ -91,9 +91,27 @@ fn the_order_is_the_data_flow_not_the_listing() {
 }
 
 #[test]
+fn scenario_demands_drive_the_systems_demand_inputs_by_either_name() {
+    let s = ssp::load(&arm_loop()).unwrap();
+    assert_eq!(s.demand_input("elbow"), "elbow_angle_demand");
+    // Another system's dotted connector (valid SSP, which OMSimulator misreads).
+    let dir = tempfile::tempdir().unwrap();
+    let dotted = edited(
+        &arm_loop(),
+        dir.path(),
+        "dotted.ssp",
+        |s| s.replace("elbow_angle_demand", "elbow.angle_demand"),
+        &[],
+    );
+    let d = ssp::load(&dotted).unwrap();
+    assert_eq!(d.demand_input("elbow"), "elbow.angle_demand");
+    assert_eq!(d.demand_input("shoulder"), "shoulder_angle_demand");
+}
+
+#[test]
 fn the_parameter_sets_set_mode_and_relief() {
     let max = |r: &Recording, n: &str| r.get(n).unwrap().iter().cloned().fold(f64::MIN, f64::max);
-    let demand = vec![("elbow.angle_demand".to_string(), 1.2)];
+    let demand = vec![("elbow_angle_demand".to_string(), 1.2)];
     let fpvc = run(
         &arm_loop(),
         &Options {
@@ -135,6 +153,7 @@ fn a_paper_scenario_through_the_ssp_follows_the_pair_after_its_start() {
     // (it knows no start value of its outputs); the pair starts at rest on the demand. After
     // the start transient both follow the same trajectory.
     let s = harness::cli::resolve("sine-1-fpvc").unwrap();
+    let system = ssp::load(&arm_loop()).unwrap();
     let signals = s
         .demands
         .joints()
@@ -142,7 +161,7 @@ fn a_paper_scenario_through_the_ssp_follows_the_pair_after_its_start() {
         .map(|(j, d)| {
             let f: std::sync::Arc<dyn harness::cosim::TimeFunction> =
                 std::sync::Arc::new(d.clone());
-            (format!("{j}.angle_demand"), f)
+            (system.demand_input(j), f)
         })
         .collect();
     let rec = run(
@@ -342,7 +361,7 @@ fn bad_archives_are_refused_naming_file_and_element() {
         },
     );
     assert!(
-        e.contains("--input hip.angle_demand") && e.contains("shoulder.angle_demand"),
+        e.contains("--input hip.angle_demand") && e.contains("shoulder_angle_demand"),
         "{e}"
     );
 }

@@ -204,6 +204,18 @@ impl Ssp {
         &self.ssd.components
     }
 
+    /// The system input a scenario's demand for `joint` drives: `<joint>_angle_demand`, as
+    /// `arm_loop.ssp` names it (OMSimulator takes a dotted system connector for an
+    /// element's), or `<joint>.angle_demand` where the system has that instead.
+    pub fn demand_input(&self, joint: &str) -> String {
+        let dotted = format!("{joint}.angle_demand");
+        if self.ssd.connectors.iter().any(|c| c.name == dotted) {
+            dotted
+        } else {
+            format!("{joint}_angle_demand")
+        }
+    }
+
     /// The parameter sets in the archive: (path, set name).
     pub fn parameter_sets(&self) -> Vec<(&str, &str)> {
         self.sets
