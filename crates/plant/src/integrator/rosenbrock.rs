@@ -164,9 +164,6 @@ impl Integrator {
         let budget = trial_budget(span);
         let mut u = [[0.0; N]; 4];
         let mut f0 = [0.0; N];
-        let mut ys = [0.0; N];
-        let mut y_new = [0.0; N];
-        let mut e = [0.0; N];
         f(y, &mut f0);
         self.stats.evaluations += 1;
 
@@ -209,34 +206,32 @@ impl Integrator {
                 if s == 0 {
                     *us = f0;
                 } else {
-                    for i in 0..N {
-                        let mut v = y[i];
-                        for (k, uk) in prev.iter().enumerate() {
-                            v += A[s][k] * uk[i];
+                    // one earlier stage at a time over all components (a loop the compiler
+                    // vectorises), each sum still taken in the order of the stages
+                    let mut ys = *y;
+                    for (a, uk) in A[s].iter().zip(prev.iter()) {
+                        for (v, x) in ys.iter_mut().zip(uk) {
+                            *v += a * x;
                         }
-                        ys[i] = v;
                     }
                     f(&ys, us);
-                    let c: [f64; 3] = std::array::from_fn(|k| C[s][k] / hs);
-                    for i in 0..N {
-                        let mut v = us[i];
-                        for (k, uk) in prev.iter().enumerate() {
-                            v += c[k] * uk[i];
+                    for (c, uk) in C[s].iter().zip(prev.iter()) {
+                        let c = c / hs;
+                        for (v, x) in us.iter_mut().zip(uk) {
+                            *v += c * x;
                         }
-                        us[i] = v;
                     }
                 }
                 w.solve(d, us);
             }
             self.stats.evaluations += 3;
-            for i in 0..N {
-                let (mut v, mut er) = (y[i], 0.0);
-                for s in 0..4 {
-                    v += M_SOL[s] * u[s][i];
-                    er += E_ERR[s] * u[s][i];
+            let mut y_new = *y;
+            let mut e = [0.0; N];
+            for ((m, er), us) in M_SOL.iter().zip(&E_ERR).zip(&u) {
+                for ((v, x), ei) in y_new.iter_mut().zip(us).zip(e.iter_mut()) {
+                    *v += m * x;
+                    *ei += er * x;
                 }
-                y_new[i] = v;
-                e[i] = er;
             }
             let err = if singular {
                 f64::NAN
