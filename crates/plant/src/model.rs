@@ -543,12 +543,19 @@ impl Plant {
             h_max: p.max_step,
             h_min: H_MIN,
         };
-        let start = self.outputs_pose;
+        // The pose of the step's start (libm's sin_cos, or the outputs' pose if it is of the
+        // same angles) is the base of every later stage's: theirs are within a few
+        // milliradians of it, taken by the angle sum (`Pose::near`) without a libm call.
+        // Only the start's state decides the base, so a restored state continues bit for bit.
+        let same = |a: &Pose, q: [f64; 2]| a.q.map(f64::to_bits) == q.map(f64::to_bits);
+        let start_q = [self.y[idx::Q[0]], self.y[idx::Q[1]]];
+        let mut base = self.outputs_pose.filter(|s| same(s, start_q));
         let f = |y: &[f64; N], dy: &mut [f64; N]| {
             let q = [y[idx::Q[0]], y[idx::Q[1]]];
-            let pose = match start {
-                Some(s) if s.q.map(f64::to_bits) == q.map(f64::to_bits) => s,
-                _ => Pose::new(q),
+            let pose = match base {
+                Some(b) if same(&b, q) => b,
+                Some(b) => Pose::near(&b, q).unwrap_or_else(|| Pose::new(q)),
+                None => *base.insert(Pose::new(q)),
             };
             evaluate_at(p, arm, &u, y, &pose, dy);
         };
