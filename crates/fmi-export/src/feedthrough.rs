@@ -22,31 +22,11 @@ fn bits<M>(v: &model_description::Variable<M>, m: &M) -> u64 {
 /// The pairs (output, input) for which a change of the input alone moves the output in
 /// state `m` at time `t` (`m` as after fmi2ExitInitializationMode or a step, at `t`).
 pub fn observed<M: CoSimModel>(m: &M, t: f64) -> BTreeSet<(&'static str, &'static str)> {
-    let vars = M::variables();
-    let mut base = m.clone();
-    base.calculate_values(t);
-    let mut seen = BTreeSet::new();
-    for input in vars.iter().filter(|v| v.causality == Causality::Input) {
-        let Kind::Real(r) = &input.kind else { continue };
-        let Some(set) = r.set else { continue };
-        let x = (r.get)(&base);
-        let span = match (r.min, r.max) {
-            (Some(lo), Some(hi)) => hi - lo,
-            _ => x.abs().max(1.0),
-        };
-        // Small against the range, both ways (a clamp may stop one of them).
-        for dx in [1e-4 * span, -1e-4 * span] {
-            let mut p = base.clone();
-            set(&mut p, x + dx);
-            p.calculate_values(t);
-            for out in vars.iter().filter(|v| v.causality == Causality::Output) {
-                if bits(out, &p) != bits(out, &base) {
-                    seen.insert((out.name, input.name));
-                }
-            }
-        }
-    }
-    seen
+    followed(m, |p| {
+        let mut q = p.clone();
+        q.calculate_values(t);
+        [q]
+    })
 }
 
 /// The pairs (output, input) for which a change of the input in Initialization Mode moves
@@ -54,8 +34,7 @@ pub fn observed<M: CoSimModel>(m: &M, t: f64) -> BTreeSet<(&'static str, &'stati
 /// before exit_initialization) or as it is once fmi2ExitInitializationMode returned. `m` is
 /// a model in Initialization Mode, its parameters and inputs set, at start time `t0`.
 pub fn observed_initial<M: CoSimModel>(m: &M, t0: f64) -> BTreeSet<(&'static str, &'static str)> {
-    let vars = M::variables();
-    let ends = |p: &M| {
+    followed(m, |p| {
         let mut during = p.clone();
         during.calculate_values(t0);
         let mut after = p.clone();
@@ -64,8 +43,17 @@ pub fn observed_initial<M: CoSimModel>(m: &M, t0: f64) -> BTreeSet<(&'static str
             .expect("the state's initialisation succeeds");
         after.calculate_values(t0);
         [during, after]
-    };
-    let base = ends(m);
+    })
+}
+
+/// The pairs (output, input) for which `views` of `m` with one Real input perturbed differ
+/// from those of `m` itself in that output.
+fn followed<M: CoSimModel, const K: usize>(
+    m: &M,
+    views: impl Fn(&M) -> [M; K],
+) -> BTreeSet<(&'static str, &'static str)> {
+    let vars = M::variables();
+    let base = views(m);
     let mut seen = BTreeSet::new();
     for input in vars.iter().filter(|v| v.causality == Causality::Input) {
         let Kind::Real(r) = &input.kind else { continue };
@@ -75,10 +63,11 @@ pub fn observed_initial<M: CoSimModel>(m: &M, t0: f64) -> BTreeSet<(&'static str
             (Some(lo), Some(hi)) => hi - lo,
             _ => x.abs().max(1.0),
         };
+        // Small against the range, both ways (a clamp may stop one of them).
         for dx in [1e-4 * span, -1e-4 * span] {
             let mut p = m.clone();
             set(&mut p, x + dx);
-            for (after, before) in ends(&p).iter().zip(&base) {
+            for (after, before) in views(&p).iter().zip(&base) {
                 for out in vars.iter().filter(|v| v.causality == Causality::Output) {
                     if bits(out, after) != bits(out, before) {
                         seen.insert((out.name, input.name));
