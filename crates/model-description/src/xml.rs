@@ -259,20 +259,22 @@ pub fn model_description_xml<M>(info: &ModelInfo, vars: &[Variable<M>]) -> Strin
             .map(|i| i + 1)
             .unwrap_or_else(|| panic!("unknown variable {name}"))
     };
+    // The `dependencies` of an unknown on these variables (indices), each "dependent".
+    let listed = |mut idx: Vec<usize>| -> Vec<(&str, String)> {
+        idx.sort_unstable();
+        idx.dedup();
+        let kinds = vec!["dependent"; idx.len()].join(" ");
+        let list = idx
+            .iter()
+            .map(|i| i.to_string())
+            .collect::<Vec<_>>()
+            .join(" ");
+        vec![("dependencies", list), ("dependenciesKind", kinds)]
+    };
     let deps_attr = |v: &Variable<M>| -> Vec<(&str, String)> {
         match v.depends_on {
             None => vec![],
-            Some(d) => {
-                let mut idx: Vec<usize> = d.iter().map(|n| index_of(n)).collect();
-                idx.sort_unstable();
-                let kinds = vec!["dependent"; idx.len()].join(" ");
-                let list = idx
-                    .iter()
-                    .map(|i| i.to_string())
-                    .collect::<Vec<_>>()
-                    .join(" ");
-                vec![("dependencies", list), ("dependenciesKind", kinds)]
-            }
+            Some(d) => listed(d.iter().map(|n| index_of(n)).collect()),
         }
     };
     x.open("ModelStructure", &[]);
@@ -314,11 +316,7 @@ pub fn model_description_xml<M>(info: &ModelInfo, vars: &[Variable<M>]) -> Strin
             if let Some(d) = v.initial_depends_on {
                 let mut idx: Vec<usize> = d.iter().map(|n| index_of(n)).collect();
                 idx.extend(&parameters);
-                idx.sort_unstable();
-                idx.dedup();
-                let list = idx.iter().map(|i| i.to_string()).collect::<Vec<_>>();
-                a.push(("dependencies", list.join(" ")));
-                a.push(("dependenciesKind", vec!["dependent"; idx.len()].join(" ")));
+                a.extend(listed(idx));
             }
             x.empty("Unknown", &a);
         }
