@@ -122,14 +122,16 @@ def test_omsimulator_runs_the_archive_as_the_harness_does(tmp_path):
     assert worst["pressure"] < 0.5e5, worst
 
 
-def test_omsimulator_imports_the_archive_without_a_warning(tmp_path):
-    """The command-line simulator on the archive as written: no error, no warning (it
-    validates the SSD against its SSP schemas where they are installed beside it)."""
+@pytest.mark.parametrize("name", ["arm_loop.ssp", "arm_system.fmu", "arm_plant.fmu", "arm_controller.fmu"])
+def test_omsimulator_runs_the_archive_and_each_fmu_without_a_warning(tmp_path, name):
+    """The command-line simulator on the archive as written, and on each FMU alone: no error,
+    no warning (it validates the SSD against its SSP schemas where they are installed beside
+    it)."""
     exe = pathlib.Path(OMSimulator.__file__).resolve().parents[3] / "bin" / "OMSimulator"
     if not exe.exists():
         pytest.skip(f"no OMSimulator executable at {exe}")
     r = subprocess.run(
-        [str(exe), str(SSP), "--stopTime=1", f"--resultFile={tmp_path / 'r.csv'}",
+        [str(exe), str(FMU_DIR / name), "--stopTime=1", f"--resultFile={tmp_path / 'r.csv'}",
          f"--tempDir={tmp_path}"],
         capture_output=True, text=True, cwd=tmp_path,
     )
