@@ -572,7 +572,16 @@ impl Plant {
                 |y| project(p, y),
             )?,
         }
-        Ok(())
+        // Accepted steps can still diverge where the parameters, each within its declared
+        // range, make the plant absurdly stiff (fuzzing: a forearm of 3.6e-41 kg.m2 about the
+        // elbow took the chambers to 1e170 Pa in one step that the relative error norm passed).
+        self.check_bounds().map_err(|e| {
+            format!(
+                "the plant diverged in this step ({e}): its parameters make it too stiff to \
+                 integrate (a link without inertia about its joint, e.g. forearm.inertia, \
+                 forearm.cog_distance, hand.mass and hand.inertia all near 0?)"
+            )
+        })
     }
 }
 

@@ -125,3 +125,77 @@ fn a_max_step_below_the_integrators_smallest_step_is_refused() {
         fmi2FreeInstance(c);
     }
 }
+
+/// crash-4e427604... (state_plant): a state whose forearm has next to no inertia about the
+/// elbow (forearm.inertia 3.6e-41 kg.m2, forearm.cog_distance 3.3e-308 m, no hand), every
+/// parameter within its declaration and the inertia matrix's rule passed, was accepted; a
+/// step the error norm passed took the chambers to 1e170 Pa and fmi2DoStep returned fmi2OK
+/// with hydraulic_power = inf. Its state and parameters, restated here, reach 7e16 Pa in the
+/// first step (finite, but as wrong). Now such a step fails, saying why.
+#[test]
+fn a_step_that_diverges_fails_instead_of_returning_infinite_outputs() {
+    unsafe {
+        let (c, bytes) = stepped_instance();
+        let limp = edited(&bytes, |p| {
+            // the fuzzed state: joints moving, chambers and spools as the artifact held them
+            p.y[..12].copy_from_slice(&[
+                0.7291750154503562,
+                -0.6257187030737666,
+                -0.5998991118223744,
+                -2.0146518502688613,
+                53032.87346035798,
+                102719.69635178117,
+                89008.7010380608,
+                63453.78885451843,
+                57672.55019503249,
+                0.0,
+                -0.026951847048286508,
+                -0.3794640173460565,
+            ]);
+            p.params.arm.i2 = 3.613371987466563e-41;
+            p.params.arm.c2 = 3.3447310241080253e-308;
+            p.params.arm.m3 = 0.0;
+            p.params.arm.i3 = 0.0;
+            p.params.arm.l2 = 0.328125;
+            p.params.cylinder.coulomb = 1.39e-309;
+            p.params.cylinder.piston_leakage = 1.27e-321;
+            p.params.return_pressure = 2.95;
+            p.params.cylinders[0].ar = 0.000123000116;
+            p.params.supply.displacement = 4.997e-7;
+            p.params.motor.current_limit = 10.11;
+            p.y[12] = 8.3e-318;
+            p.y[13] = 0.1606;
+            p.y[14] = -0.2488;
+        });
+        assert_eq!(deserialize(c, &limp), OK, "within every declared range");
+        let mut s: fmi2FMUstate = null_mut();
+        let st = fmi2DeSerializeFMUstate(c, limp.as_ptr() as *const _, limp.len(), &mut s);
+        assert_eq!(st, OK);
+        assert_eq!(fmi2SetFMUstate(c, s), OK);
+        let mut t = 0.02;
+        let mut failed = false;
+        for _ in 0..50 {
+            match fmi2DoStep(c, t, 1e-3, 1) {
+                OK => {
+                    let reals = testing::real_bits::<Plant>(c);
+                    assert!(
+                        reals.iter().all(|b| f64::from_bits(*b).is_finite()),
+                        "t = {t}"
+                    );
+                }
+                st => {
+                    assert_eq!(st, ERROR);
+                    failed = true;
+                    break;
+                }
+            }
+            t += 1e-3;
+        }
+        assert!(
+            failed,
+            "the limp forearm was integrated for 50 ms without diverging"
+        );
+        assert_eq!(fmi2FreeFMUstate(c, &mut s), OK);
+        fmi2FreeInstance(c);
+    }
+}

@@ -28,32 +28,49 @@ impl Plant {
     }
 
     /// A restored state must be one the integrator can leave in range: what `project`
-    /// enforces after every step, plus bounds it does not need to enforce (pressures, joint
-    /// angles and rates, energy integrals), whose overflow fuzzed states reached
-    /// (`energy.stored = inf`, then NaN).
+    /// enforces after every step, plus [`Self::check_bounds`].
     pub fn check_physical(&self) -> Result<(), String> {
-        use idx::*;
         let mut y = self.y;
         if project(&self.params, &mut y) {
             return Err(
                 "the state vector is outside its physical range (spools, pressures, motor)".into(),
             );
         }
-        let pressures = [PA[0], PB[0], PA[1], PB[1], PS];
-        if pressures.iter().any(|&i| self.y[i] > P_MAX) {
+        self.check_bounds()
+    }
+
+    /// Bounds `project` does not need to enforce (pressures, joint angles and rates, energy
+    /// integrals), whose overflow fuzzed states reached (`energy.stored = inf`, then NaN);
+    /// also checked after every step, which parameters within their declarations can still
+    /// make diverge. NaN is out of bounds.
+    pub fn check_bounds(&self) -> Result<(), String> {
+        use idx::*;
+        let y = &self.y;
+        if let Some(i) = y.iter().position(|v| !v.is_finite()) {
+            return Err(format!("state {i} is not finite"));
+        }
+        if [PA[0], PB[0], PA[1], PB[1], PS]
+            .iter()
+            .any(|&i| !at_most(y[i], P_MAX))
+        {
             return Err(format!("a pressure in the state exceeds {P_MAX} Pa"));
         }
         if Q.iter()
-            .any(|&i| self.y[i].abs() > 2.0 * std::f64::consts::PI)
+            .any(|&i| !at_most(y[i].abs(), 2.0 * std::f64::consts::PI))
         {
             return Err("a joint angle in the state is beyond one turn".into());
         }
-        if QD.iter().any(|&i| self.y[i].abs() > QD_MAX) {
+        if QD.iter().any(|&i| !at_most(y[i].abs(), QD_MAX)) {
             return Err(format!("a joint rate in the state exceeds {QD_MAX} rad/s"));
         }
-        if self.y[E..].iter().any(|e| e.abs() > E_MAX) {
+        if y[E..].iter().any(|e| !at_most(e.abs(), E_MAX)) {
             return Err(format!("an energy integral in the state exceeds {E_MAX} J"));
         }
         Ok(())
     }
+}
+
+/// `x <= max`, false for NaN: the bounds' test, NaN out of bounds.
+fn at_most(x: f64, max: f64) -> bool {
+    x <= max
 }
