@@ -45,6 +45,9 @@ impl Plant {
     /// make diverge. NaN is out of bounds.
     pub fn check_bounds(&self) -> Result<(), String> {
         use idx::*;
+        if self.within_bounds() {
+            return Ok(());
+        }
         let y = &self.y;
         if let Some(i) = y.iter().position(|v| !v.is_finite()) {
             return Err(format!("state {i} is not finite"));
@@ -66,11 +69,73 @@ impl Plant {
         if y[E..].iter().any(|e| !at_most(e.abs(), E_MAX)) {
             return Err(format!("an energy integral in the state exceeds {E_MAX} J"));
         }
-        Ok(())
+        // within_bounds tests the same bounds: were the two ever to disagree, refuse.
+        Err("the state is outside its bounds".into())
+    }
+
+    /// `check_bounds`' test without its messages or early exits (0.2 k instructions), for every
+    /// step; each comparison is false for NaN.
+    fn within_bounds(&self) -> bool {
+        use idx::*;
+        let y = &self.y;
+        let mut ok = true;
+        for v in y {
+            ok &= v.is_finite();
+        }
+        for i in [PA[0], PB[0], PA[1], PB[1], PS] {
+            ok &= y[i] <= P_MAX;
+        }
+        for i in Q {
+            ok &= y[i].abs() <= 2.0 * std::f64::consts::PI;
+        }
+        for i in QD {
+            ok &= y[i].abs() <= QD_MAX;
+        }
+        for e in &y[E..] {
+            ok &= e.abs() <= E_MAX;
+        }
+        ok
     }
 }
 
 /// `x <= max`, false for NaN: the bounds' test, NaN out of bounds.
 fn at_most(x: f64, max: f64) -> bool {
     x <= max
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{idx::*, N};
+
+    /// The fast test and the messages' tests agree at each bound, on both sides of it, and on
+    /// every state component's NaN and infinity.
+    #[test]
+    fn within_bounds_agrees_with_the_messages_tests() {
+        let plant = Plant::default();
+        assert!(plant.within_bounds() && plant.check_bounds().is_ok());
+        let tau = 2.0 * std::f64::consts::PI;
+        let mut cases: Vec<(usize, f64, bool)> = vec![];
+        for i in [PA[0], PB[0], PA[1], PB[1], PS] {
+            cases.extend([(i, P_MAX, true), (i, P_MAX * (1.0 + 1e-15), false)]);
+        }
+        for i in Q {
+            cases.extend([(i, -tau, true), (i, tau * (1.0 + 1e-15), false)]);
+        }
+        for i in QD {
+            cases.extend([(i, -QD_MAX, true), (i, QD_MAX * (1.0 + 1e-15), false)]);
+        }
+        for i in E..N {
+            cases.extend([(i, -E_MAX, true), (i, -E_MAX * (1.0 + 1e-15), false)]);
+        }
+        for i in 0..N {
+            cases.extend([(i, f64::NAN, false), (i, f64::NEG_INFINITY, false)]);
+        }
+        for (i, v, ok) in cases {
+            let mut p = plant.clone();
+            p.y[i] = v;
+            assert_eq!(p.within_bounds(), ok, "state {i} = {v}");
+            assert_eq!(p.check_bounds().is_ok(), ok, "state {i} = {v}");
+        }
+    }
 }
