@@ -199,3 +199,38 @@ fn a_step_that_diverges_fails_instead_of_returning_infinite_outputs() {
         fmi2FreeInstance(c);
     }
 }
+
+/// crash-e1601928... (state_plant): a state whose integrator's work counters stood at
+/// u64::MAX panicked on the next `+=` (a build with overflow checks; the shipped FMUs wrapped
+/// silently). The counters are diagnostics that any restored state may hold: they saturate.
+#[test]
+fn work_counters_at_their_maximum_saturate() {
+    for method in [
+        plant::integrator::Method::Rosenbrock,
+        plant::integrator::Method::Dopri5,
+    ] {
+        unsafe {
+            let (c, bytes) = stepped_instance();
+            let full = edited(&bytes, |p| {
+                p.params.method = method;
+                let s = &mut p.solver.stats;
+                s.accepted = u64::MAX;
+                s.rejected = u64::MAX;
+                s.evaluations = u64::MAX;
+                s.forced = u64::MAX;
+                s.jacobians = u64::MAX;
+                s.factorizations = u64::MAX;
+            });
+            let mut s: fmi2FMUstate = null_mut();
+            let st = fmi2DeSerializeFMUstate(c, full.as_ptr() as *const _, full.len(), &mut s);
+            assert_eq!(st, OK);
+            assert_eq!(fmi2SetFMUstate(c, s), OK);
+            for k in 0..20 {
+                let t = 0.02 + k as f64 * 1e-3;
+                assert_eq!(fmi2DoStep(c, t, 1e-3, 1), OK, "{method:?}, step {k}");
+            }
+            assert_eq!(fmi2FreeFMUstate(c, &mut s), OK);
+            fmi2FreeInstance(c);
+        }
+    }
+}

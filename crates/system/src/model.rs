@@ -312,7 +312,7 @@ impl CoSimModel for ArmSystem {
             return Err("a system input is not finite".into());
         }
         let ts = self.controller.params.sample_period;
-        let (tk, next) = (self.instant(self.k), self.instant(self.k + 1));
+        let (tk, next) = (self.instant(self.k), self.instant(self.k.saturating_add(1)));
         let pending = self.controller.next_sample_time();
         if (pending - tk).abs() > 1e-9 * ts || !(tk..next).contains(&self.now) {
             return Err(format!(

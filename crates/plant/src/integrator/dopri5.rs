@@ -16,7 +16,7 @@
 //! `atol_i = rtol * nominal_i`; components with nominal 0 (energy quadratures) are not
 //! controlled. PI step control after Hairer, Norsett & Wanner (DOPRI5).
 
-use super::{Integrator, Tolerance};
+use super::{bump, Integrator, Tolerance};
 
 const A21: f64 = 1.0 / 5.0;
 const A31: f64 = 3.0 / 40.0;
@@ -75,7 +75,7 @@ impl Integrator {
         let inv_n = 1.0 / n_controlled.max(1) as f64;
 
         f(y, &mut k1);
-        self.stats.evaluations += 1;
+        bump(&mut self.stats.evaluations, 1);
         let mut done = 0.0;
         let mut h = self.h.clamp(tol.h_min, tol.h_max);
         let mut rejected_last = false;
@@ -114,7 +114,7 @@ impl Integrator {
                     + hs * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
             }
             f(&y_new, &mut k7);
-            self.stats.evaluations += 6;
+            bump(&mut self.stats.evaluations, 6);
 
             let mut err = 0.0;
             for i in 0..N {
@@ -135,7 +135,7 @@ impl Integrator {
             let err = (err * inv_n).sqrt();
             if !err.is_finite() {
                 // a non-finite trial state: retry smaller, never accept it
-                self.stats.rejected += 1;
+                bump(&mut self.stats.rejected, 1);
                 h = (hs * 0.1).max(tol.h_min);
                 if hs <= tol.h_min {
                     return Err("integrator: non-finite state at the minimum step".into());
@@ -154,12 +154,12 @@ impl Integrator {
                     h_new = h_new.min(hs);
                 }
                 self.err_old = err.max(1e-4);
-                self.stats.accepted += 1;
+                bump(&mut self.stats.accepted, 1);
                 done += hs;
                 *y = y_new;
                 if project(y) {
                     f(y, &mut k1);
-                    self.stats.evaluations += 1;
+                    bump(&mut self.stats.evaluations, 1);
                 } else {
                     k1 = k7; // FSAL
                 }
@@ -169,7 +169,7 @@ impl Integrator {
                 }
                 rejected_last = false;
             } else {
-                self.stats.rejected += 1;
+                bump(&mut self.stats.rejected, 1);
                 h = (hs / (fac11 / 0.9).min(5.0)).max(tol.h_min);
                 rejected_last = true;
             }

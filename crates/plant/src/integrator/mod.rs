@@ -112,6 +112,12 @@ pub const JACOBIAN_REUSE: u32 = 4;
 /// whatever the communication step, and a long step is not integrated more coarsely.
 pub const BUDGET_INTERVAL: f64 = 1e-3;
 
+/// Adds to a work counter, saturating: a restored FMU state may hold any count (fuzzing
+/// found one at u64::MAX, where `+=` panicked in a build with overflow checks).
+pub(crate) fn bump(counter: &mut u64, n: u64) {
+    *counter = counter.saturating_add(n);
+}
+
 /// Counters of the integrator's work.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Stats {

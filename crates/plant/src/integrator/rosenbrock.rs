@@ -12,7 +12,9 @@
 //! and the error estimate is `sum_i e_i u_i`. For the explicit components (rows and columns
 //! of `J` taken as zero) `W` is the diagonal `1/(h gamma)`.
 
-use super::{Integrator, Tolerance, BUDGET_INTERVAL, JACOBIAN_REUSE, MAX_SUBSTEPS, MAX_TRIALS};
+use super::{
+    bump, Integrator, Tolerance, BUDGET_INTERVAL, JACOBIAN_REUSE, MAX_SUBSTEPS, MAX_TRIALS,
+};
 use nalgebra::{Const, DimMin, SMatrix, SVector, LU};
 
 /// The diagonal of ROS34PW2's gamma.
@@ -165,7 +167,7 @@ impl Integrator {
         let mut u = [[0.0; N]; 4];
         let mut f0 = [0.0; N];
         f(y, &mut f0);
-        self.stats.evaluations += 1;
+        bump(&mut self.stats.evaluations, 1);
 
         let mut done = 0.0;
         let mut h = self.h.clamp(h_floor.min(tol.h_max), tol.h_max);
@@ -193,12 +195,12 @@ impl Integrator {
                 .is_none_or(|a| a >= JACOBIAN_REUSE || (rejected_last && a > 0));
             if stale {
                 w.jacobian(y);
-                self.stats.jacobians += 1;
+                bump(&mut self.stats.jacobians, 1);
             }
             let d = 1.0 / (hs * GAMMA);
             let (invertible, fresh) = w.factor(d);
             let singular = !invertible;
-            self.stats.factorizations += fresh as u64;
+            bump(&mut self.stats.factorizations, fresh as u64);
             // each stage built, evaluated and solved in place in its u
             for s in 0..4 {
                 let (prev, rest) = u.split_at_mut(s);
@@ -224,7 +226,7 @@ impl Integrator {
                 }
                 w.solve(d, us);
             }
-            self.stats.evaluations += 3;
+            bump(&mut self.stats.evaluations, 3);
             let mut y_new = *y;
             let mut e = [0.0; N];
             for ((m, er), us) in M_SOL.iter().zip(&E_ERR).zip(&u) {
@@ -240,7 +242,7 @@ impl Integrator {
             };
             let at_floor = hs <= h_floor * (1.0 + 1e-9);
             if !err.is_finite() || y_new.iter().any(|v| !v.is_finite()) {
-                self.stats.rejected += 1;
+                bump(&mut self.stats.rejected, 1);
                 if forced || at_floor {
                     return Err(format!(
                         "integrator: non-finite state at the smallest substep ({hs} s)"
@@ -253,9 +255,9 @@ impl Integrator {
             // order-3 solution, order-2 estimate: the error scales as h^3
             let fac = (0.9 * err.powf(-1.0 / 3.0)).clamp(0.2, 5.0);
             if err <= 1.0 || forced || at_floor {
-                self.stats.accepted += 1;
+                bump(&mut self.stats.accepted, 1);
                 if err > 1.0 {
-                    self.stats.forced += 1;
+                    bump(&mut self.stats.forced, 1);
                 }
                 // the last step ends exactly on the communication point
                 done = if last { span } else { done + hs };
@@ -274,10 +276,10 @@ impl Integrator {
                 rejected_last = false;
                 if done < span {
                     f(y, &mut f0);
-                    self.stats.evaluations += 1;
+                    bump(&mut self.stats.evaluations, 1);
                 }
             } else {
-                self.stats.rejected += 1;
+                bump(&mut self.stats.rejected, 1);
                 h = (hs * fac).max(h_floor);
                 rejected_last = true;
             }
