@@ -275,21 +275,16 @@ impl LoadEstimate {
     /// or sideways one a force; without, all of it is a force.
     pub fn as_payload_and_force(&self, p: &LoadEstimateParams, g: f64) -> (f64, [f64; 2]) {
         let [fx, fy] = self.force;
-        if p.payload_as_mass && fy < 0.0 && g > 0.0 {
-            (-fy / g, [fx, 0.0])
-        } else {
-            (0.0, self.force)
+        match weighed(fy, g) {
+            Some(m) if p.payload_as_mass && fy < 0.0 => (m, [fx, 0.0]),
+            _ => (0.0, self.force),
         }
     }
 
     /// The payload mass the estimate amounts to if it is all weight, kg (`-f_y / g`; a
-    /// downward force is a positive mass).
+    /// downward force is a positive mass); 0 where gravity cannot weigh it (`weighed`).
     pub fn payload_mass(&self, g: f64) -> f64 {
-        if g > 0.0 {
-            -self.force[1] / g
-        } else {
-            0.0
-        }
+        weighed(self.force[1], g).unwrap_or(0.0)
     }
 
     /// Whether a restored state is within what the running estimator keeps.
@@ -303,6 +298,14 @@ impl LoadEstimate {
             ))
         }
     }
+}
+
+/// The mass whose weight is the vertical force `fy` under gravity `g`, `-fy / g`; none without
+/// gravity, or with one so weak (model.gravity may be any value down to 0, fuzzing found
+/// 1e-320) that the quotient overflows to infinity.
+fn weighed(fy: f64, g: f64) -> Option<f64> {
+    let m = -fy / g;
+    (g > 0.0 && m.is_finite()).then_some(m)
 }
 
 /// The hand force `f` whose joint torques the cylinders carry as an extra torque `r`
@@ -498,5 +501,15 @@ mod tests {
         assert_eq!(up.as_payload_and_force(&p, 9.81), (0.0, [5.0, 10.0]));
         p.payload_as_mass = false;
         assert_eq!(e.as_payload_and_force(&p, 9.81), (0.0, [5.0, -19.62]));
+        // Gravity too weak to weigh the estimate (the quotient overflows): a force, and no
+        // payload mass, never an infinite one.
+        let p = LoadEstimateParams::default();
+        let down = LoadEstimate {
+            force: [5.0, -400.0],
+        };
+        assert_eq!(down.as_payload_and_force(&p, 1e-320), (0.0, [5.0, -400.0]));
+        assert_eq!(down.payload_mass(1e-320), 0.0);
+        assert_eq!(down.payload_mass(0.0), 0.0);
+        assert!((down.payload_mass(1e-3) - 4e5).abs() < 1e-9);
     }
 }

@@ -336,6 +336,12 @@ impl Controller {
         &mut self.filters
     }
 
+    /// The load estimator's state (the estimated hand force), e.g. for a tool or test that
+    /// edits a saved state.
+    pub fn load_estimate_mut(&mut self) -> &mut LoadEstimate {
+        &mut self.load_estimate
+    }
+
     /// The cylinder kinematics in use.
     pub fn kinematics(&self) -> &[JointKinematics; 2] {
         &self.kinematics

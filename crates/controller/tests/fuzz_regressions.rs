@@ -85,3 +85,36 @@ fn a_state_with_a_lagging_sample_counter_fails_its_step_quickly() {
         fmi2FreeInstance(c);
     }
 }
+
+/// crash-f3347b5a... (state_controller): the load estimator on, a downward estimate and a
+/// model.gravity within its declared 0..100 m/s2 but subnormal: the estimate read as a payload
+/// of -f_y / g kg overflowed, and a step returned fmi2OK with load_estimate.payload_mass =
+/// -inf. A gravity too weak to weigh the estimate now makes it a hand force; every Real stays
+/// finite, also where the mass is finite but huge.
+#[test]
+fn a_gravity_too_weak_to_weigh_the_load_estimate_keeps_every_output_finite() {
+    for g in [1e-320, 1e-300, 1e-30, 0.0] {
+        unsafe {
+            let (c, bytes) = stepped_instance();
+            let weak = edited(&bytes, |m| {
+                m.params.load_estimate.enabled = true;
+                m.params.arm.g = g;
+                m.load_estimate_mut().force = [30.0, -400.0];
+            });
+            let mut s: fmi2FMUstate = null_mut();
+            let st = fmi2DeSerializeFMUstate(c, weak.as_ptr() as *const _, weak.len(), &mut s);
+            assert_eq!(st, OK, "g = {g:e}");
+            assert_eq!(fmi2SetFMUstate(c, s), OK);
+            for k in 0..20 {
+                assert_eq!(fmi2DoStep(c, 0.02 + k as f64 * 1e-3, 1e-3, 1), OK);
+                let reals = testing::real_bits::<Controller>(c);
+                assert!(
+                    reals.iter().all(|b| f64::from_bits(*b).is_finite()),
+                    "g = {g:e}, step {k}"
+                );
+            }
+            assert_eq!(fmi2FreeFMUstate(c, &mut s), OK);
+            fmi2FreeInstance(c);
+        }
+    }
+}
