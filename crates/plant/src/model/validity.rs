@@ -2,7 +2,9 @@
 //! and a state (restored by fmi2SetFMUstate or fmi2DeSerializeFMUstate) the integrator can
 //! step from.
 
-use super::{idx, project, Plant};
+use super::{idx, project, Plant, N};
+use std::f64::consts::TAU;
+use std::ops::Range;
 
 /// Largest pressure a restored state may hold, Pa (10 kbar: far above any relief setting,
 /// far below where `p^2` in the stored energy overflows).
@@ -10,6 +12,24 @@ const P_MAX: f64 = 1e9;
 /// Largest joint rate and energy integral a restored state may hold.
 const QD_MAX: f64 = 1e3;
 const E_MAX: f64 = 1e30;
+
+/// The state's bounded components: each range, the largest magnitude it may hold, what it is.
+const BOUNDS: [(Range<usize>, f64, &str); 4] = [
+    (idx::PA[0]..idx::PS + 1, P_MAX, "a pressure (Pa)"),
+    (idx::Q[0]..idx::Q[1] + 1, TAU, "a joint angle (rad)"),
+    (idx::QD[0]..idx::QD[1] + 1, QD_MAX, "a joint rate (rad/s)"),
+    (idx::E..N, E_MAX, "an energy integral (J)"),
+];
+// The ranges hold what they say: both joints' chamber pressures and the supply's, the two
+// angles, the two rates.
+const _: () = assert!(
+    idx::PB[0] == idx::PA[0] + 1
+        && idx::PA[1] == idx::PA[0] + 2
+        && idx::PB[1] == idx::PA[0] + 3
+        && idx::PS == idx::PA[0] + 4
+        && idx::Q[1] == idx::Q[0] + 1
+        && idx::QD[1] == idx::QD[0] + 1
+);
 
 impl Plant {
     /// Every parameter within its declaration, and the rules between them.
@@ -39,12 +59,10 @@ impl Plant {
         self.check_bounds()
     }
 
-    /// Bounds `project` does not need to enforce (pressures, joint angles and rates, energy
-    /// integrals), whose overflow fuzzed states reached (`energy.stored = inf`, then NaN);
-    /// also checked after every step, which parameters within their declarations can still
-    /// make diverge. NaN is out of bounds.
+    /// Bounds `project` does not need to enforce ([`BOUNDS`]), whose overflow fuzzed states
+    /// reached (`energy.stored = inf`, then NaN); also checked after every step, which
+    /// parameters within their declarations can still make diverge. NaN is out of bounds.
     pub fn check_bounds(&self) -> Result<(), String> {
-        use idx::*;
         if self.within_bounds() {
             return Ok(());
         }
@@ -52,55 +70,32 @@ impl Plant {
         if let Some(i) = y.iter().position(|v| !v.is_finite()) {
             return Err(format!("state {i} is not finite"));
         }
-        if [PA[0], PB[0], PA[1], PB[1], PS]
+        // finite and not within: one of BOUNDS is exceeded
+        let exceeded = BOUNDS
             .iter()
-            .any(|&i| !at_most(y[i], P_MAX))
-        {
-            return Err(format!("a pressure in the state exceeds {P_MAX} Pa"));
-        }
-        if Q.iter()
-            .any(|&i| !at_most(y[i].abs(), 2.0 * std::f64::consts::PI))
-        {
-            return Err("a joint angle in the state is beyond one turn".into());
-        }
-        if QD.iter().any(|&i| !at_most(y[i].abs(), QD_MAX)) {
-            return Err(format!("a joint rate in the state exceeds {QD_MAX} rad/s"));
-        }
-        if y[E..].iter().any(|e| !at_most(e.abs(), E_MAX)) {
-            return Err(format!("an energy integral in the state exceeds {E_MAX} J"));
-        }
-        // within_bounds tests the same bounds: were the two ever to disagree, refuse.
-        Err("the state is outside its bounds".into())
+            .find(|(r, max, _)| y[r.clone()].iter().any(|v| v.abs() > *max));
+        Err(
+            exceeded.map_or("the state is out of bounds".into(), |(_, max, what)| {
+                format!("{what} in the state exceeds {max:e}")
+            }),
+        )
     }
 
-    /// `check_bounds`' test without its messages or early exits (0.2 k instructions), for every
-    /// step; each comparison is false for NaN.
+    /// `check_bounds`' test without its messages or early exits (0.2 k instructions), for
+    /// every step; each comparison is false for NaN.
     fn within_bounds(&self) -> bool {
-        use idx::*;
         let y = &self.y;
         let mut ok = true;
         for v in y {
             ok &= v.is_finite();
         }
-        for i in [PA[0], PB[0], PA[1], PB[1], PS] {
-            ok &= y[i] <= P_MAX;
-        }
-        for i in Q {
-            ok &= y[i].abs() <= 2.0 * std::f64::consts::PI;
-        }
-        for i in QD {
-            ok &= y[i].abs() <= QD_MAX;
-        }
-        for e in &y[E..] {
-            ok &= e.abs() <= E_MAX;
+        for (r, max, _) in &BOUNDS {
+            for v in &y[r.clone()] {
+                ok &= v.abs() <= *max;
+            }
         }
         ok
     }
-}
-
-/// `x <= max`, false for NaN: the bounds' test, NaN out of bounds.
-fn at_most(x: f64, max: f64) -> bool {
-    x <= max
 }
 
 #[cfg(test)]
@@ -108,19 +103,18 @@ mod tests {
     use super::*;
     use crate::model::{idx::*, N};
 
-    /// The fast test and the messages' tests agree at each bound, on both sides of it, and on
-    /// every state component's NaN and infinity.
+    /// The fast test and the messages' agree at each bound of each component, on both sides
+    /// of it, and on every component's NaN and infinity.
     #[test]
     fn within_bounds_agrees_with_the_messages_tests() {
         let plant = Plant::default();
         assert!(plant.within_bounds() && plant.check_bounds().is_ok());
-        let tau = 2.0 * std::f64::consts::PI;
         let mut cases: Vec<(usize, f64, bool)> = vec![];
         for i in [PA[0], PB[0], PA[1], PB[1], PS] {
             cases.extend([(i, P_MAX, true), (i, P_MAX * (1.0 + 1e-15), false)]);
         }
         for i in Q {
-            cases.extend([(i, -tau, true), (i, tau * (1.0 + 1e-15), false)]);
+            cases.extend([(i, -TAU, true), (i, TAU * (1.0 + 1e-15), false)]);
         }
         for i in QD {
             cases.extend([(i, -QD_MAX, true), (i, QD_MAX * (1.0 + 1e-15), false)]);
