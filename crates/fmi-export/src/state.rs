@@ -63,6 +63,13 @@ pub const NOT_IN_PROGRESS: u16 = m(&[
     Terminated,
     Error,
 ]);
+/// States whose model is vetted again before it steps: fmi2ExitInitializationMode checks the
+/// parameters' relations and initialises the model from them, and from Error only fmi2Reset,
+/// fmi2SetFMUstate and fmi2FreeInstance lead on. A deserialized state in one of them needs
+/// finite numbers and parameters within their declarations, not the model's `check_state`:
+/// it may hold what that refuses (relations not checked yet, or those that made a call fail),
+/// and every state an instance serializes must deserialize.
+pub const VETTED_LATER: u16 = m(&[Instantiated, InitializationMode, Error]);
 pub const SETUP_EXPERIMENT: u16 = m(&[Instantiated]);
 pub const ENTER_INITIALIZATION: u16 = m(&[Instantiated]);
 pub const EXIT_INITIALIZATION: u16 = m(&[InitializationMode]);

@@ -559,6 +559,7 @@ impl Plant {
             };
             evaluate_at(p, arm, &u, y, &pose, dy);
         };
+        let start = self.y;
         match p.method {
             Method::Dopri5 => self
                 .solver
@@ -575,7 +576,10 @@ impl Plant {
         // Accepted steps can still diverge where the parameters, each within its declared
         // range, make the plant absurdly stiff (fuzzing: a forearm of 3.6e-41 kg.m2 about the
         // elbow took the chambers to 1e170 Pa in one step that the relative error norm passed).
+        // The step then fails and leaves the state where it began, so that the outputs and a
+        // state saved in the error state are those of the last point that was in bounds.
         self.check_bounds().map_err(|e| {
+            self.y = start;
             format!(
                 "the plant diverged in this step ({e}): its parameters make it too stiff to \
                  integrate (a link without inertia about its joint, e.g. forearm.inertia, \

@@ -195,6 +195,12 @@ fn a_step_that_diverges_fails_instead_of_returning_infinite_outputs() {
             failed,
             "the limp forearm was integrated for 50 ms without diverging"
         );
+        // The failed step left the state where it began: the outputs are finite, and a state
+        // saved now (in the error state) deserializes (calls_plant, crash-6bfafbfe...).
+        let reals = testing::real_bits::<Plant>(c);
+        assert!(reals.iter().all(|b| f64::from_bits(*b).is_finite()));
+        let failed_state = testing::serialized_state::<Plant>(c);
+        assert_eq!(deserialize(c, &failed_state), OK);
         assert_eq!(fmi2FreeFMUstate(c, &mut s), OK);
         fmi2FreeInstance(c);
     }
@@ -232,5 +238,40 @@ fn work_counters_at_their_maximum_saturate() {
             assert_eq!(fmi2FreeFMUstate(c, &mut s), OK);
             fmi2FreeInstance(c);
         }
+    }
+}
+
+/// crash-6bfafbfe... (calls_plant): a shoulder cylinder retracted to 10 m (within its
+/// declaration) made fmi2ExitInitializationMode fail on the geometry's rule; a state saved
+/// then, in the error state, serialized but did not deserialize (the geometry rule refused
+/// it), and neither did one saved in initialization mode. Every state an instance
+/// serializes deserializes: states before initialisation and in the error state need only
+/// finite numbers and parameters within their declarations, since the model is vetted
+/// before it steps again (fmi2ExitInitializationMode, or fmi2Reset / fmi2SetFMUstate).
+#[test]
+fn states_saved_before_initialisation_or_in_the_error_state_deserialize() {
+    unsafe {
+        let c = testing::initializing_instance::<Plant>("geometry");
+        let vr = testing::vr::<Plant>("shoulder.cylinder.retracted_length");
+        assert_eq!(fmi2SetReal(c, &vr, 1, &10.0), OK);
+        let in_init = testing::serialized_state::<Plant>(c);
+        assert_eq!(deserialize(c, &in_init), OK, "saved in initialization mode");
+        assert_eq!(fmi2ExitInitializationMode(c), ERROR, "the geometry's rule");
+        let in_error = testing::serialized_state::<Plant>(c);
+        assert_eq!(deserialize(c, &in_error), OK, "saved in the error state");
+        // Restored, the error state's rules hold: no step; Reset goes back to the start.
+        let mut s: fmi2FMUstate = null_mut();
+        let st = fmi2DeSerializeFMUstate(c, in_error.as_ptr() as *const _, in_error.len(), &mut s);
+        assert_eq!(st, OK);
+        assert_eq!(fmi2SetFMUstate(c, s), OK);
+        assert_eq!(fmi2DoStep(c, 0.0, 1e-3, 1), ERROR);
+        // The state saved in initialization mode, restored, is refused at its exit again.
+        let st = fmi2DeSerializeFMUstate(c, in_init.as_ptr() as *const _, in_init.len(), &mut s);
+        assert_eq!(st, OK);
+        assert_eq!(fmi2SetFMUstate(c, s), OK);
+        assert_eq!(fmi2ExitInitializationMode(c), ERROR);
+        assert_eq!(fmi2Reset(c), OK);
+        assert_eq!(fmi2FreeFMUstate(c, &mut s), OK);
+        fmi2FreeInstance(c);
     }
 }

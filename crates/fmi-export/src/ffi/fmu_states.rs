@@ -128,7 +128,12 @@ pub unsafe fn deserialize_fmu_state<M: CoSimModel>(
         // Every parameter as fmi2SetReal/Integer would have required.
         model_description::check_parameters(M::variables(), M::info().enumerations, &snap.model)
             .map_err(|e| format!("serialized FMU state refused: {e}"))?;
-        snap.model.check_state()?;
+        if snap.state.bit() & st::VETTED_LATER != 0 {
+            crate::finite::all_finite(&snap.model)
+                .map_err(|e| format!("serialized FMU state refused: {e}"))?;
+        } else {
+            snap.model.check_state()?;
+        }
         store_state(inst, s, snap)
     })
 }
