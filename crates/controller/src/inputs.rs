@@ -26,7 +26,15 @@ impl InputDerivatives {
         if !self.active || tau.abs() <= tol {
             return u;
         }
-        u + self.d[0] * tau + 0.5 * self.d[1] * tau * tau
+        let v = u + self.d[0] * tau + 0.5 * self.d[1] * tau * tau;
+        if v.is_nan() {
+            // The terms overflowed to inf - inf (derivatives however large are finite and
+            // legal): nested, the polynomial only overflows to its sign's infinity, which
+            // the caller's clamp bounds.
+            u + tau * (self.d[0] + 0.5 * self.d[1] * tau)
+        } else {
+            v
+        }
     }
 }
 

@@ -336,6 +336,12 @@ impl Controller {
         &mut self.filters
     }
 
+    /// The input derivatives set by fmi2SetRealInputDerivatives (value-reference order of
+    /// the inputs), e.g. for a tool or test that edits a saved state.
+    pub fn input_derivatives_mut(&mut self) -> &mut [InputDerivatives; INPUT_COUNT] {
+        &mut self.input_derivatives
+    }
+
     /// The load estimator's state (the estimated hand force), e.g. for a tool or test that
     /// edits a saved state.
     pub fn load_estimate_mut(&mut self) -> &mut LoadEstimate {

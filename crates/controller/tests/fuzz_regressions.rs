@@ -118,3 +118,56 @@ fn a_gravity_too_weak_to_weigh_the_load_estimate_keeps_every_output_finite() {
         }
     }
 }
+
+/// crash-ad77edfa... (state_controller): an active derivative of the hand force (input 5)
+/// of 1e171 N/s, set at t = 4.8e180 s, far after the state's communication point: over the
+/// next step the polynomial's terms overflowed to -inf + inf and shoulder.force_prediction
+/// came out NaN. A live instance sets derivatives at a communication point of its run, so
+/// such a state is refused; and however large the derivatives, their continuation no longer
+/// makes NaN (a live master may set 1e308 and step on).
+#[test]
+fn input_derivatives_neither_from_outside_the_run_nor_however_large_make_nan() {
+    unsafe {
+        let (c, bytes) = stepped_instance();
+        let later = edited(&bytes, |m| {
+            let d = &mut m.input_derivatives_mut()[5];
+            *d = controller::inputs::InputDerivatives {
+                d: [1.3549464910205358e171, 8.32213429752657e151],
+                since: 4.787190529701563e180,
+                active: true,
+            };
+        });
+        assert_eq!(
+            deserialize(c, &later),
+            ERROR,
+            "derivatives from after the run"
+        );
+        fmi2FreeInstance(c);
+
+        // A live instance: d/dt = 1e308 N/s and d2/dt2 = -1e308 N/s2 on the hand force's y
+        // component, held for 12 s; both terms overflow, with opposite signs, after 10 s.
+        let c = testing::initializing_instance::<Controller>("derivatives");
+        assert_eq!(fmi2ExitInitializationMode(c), OK);
+        let vr = [testing::vr::<Controller>("hand.force_y")];
+        assert_eq!(
+            fmi2SetRealInputDerivatives(c, vr.as_ptr(), 1, [1].as_ptr(), [1e308].as_ptr()),
+            OK
+        );
+        assert_eq!(
+            fmi2SetRealInputDerivatives(c, vr.as_ptr(), 1, [2].as_ptr(), [-1e308].as_ptr()),
+            OK
+        );
+        for k in 0..12_000 {
+            assert_eq!(fmi2DoStep(c, k as f64 * 1e-3, 1e-3, 1), OK, "step {k}");
+            if k % 1000 == 999 {
+                let reals = testing::real_bits::<Controller>(c);
+                assert!(
+                    reals.iter().all(|b| f64::from_bits(*b).is_finite()),
+                    "t = {} s",
+                    (k + 1) as f64 * 1e-3
+                );
+            }
+        }
+        fmi2FreeInstance(c);
+    }
+}

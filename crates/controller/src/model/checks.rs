@@ -38,6 +38,19 @@ impl Controller {
         self.pressure_rate
             .check(self.params.supply_pressure_max, self.params.sample_period)?;
         self.load_estimate.check(&self.params.load_estimate)?;
+        // A live instance sets derivatives at a communication point of its run.
+        let tol = self.tolerance();
+        let run = self.start_time - tol..=self.communication_point + tol;
+        if let Some(d) = self
+            .input_derivatives
+            .iter()
+            .find(|d| d.active && !run.contains(&d.since))
+        {
+            return Err(format!(
+                "input derivatives set at t = {} s, outside the run so far ({} .. {} s)",
+                d.since, self.start_time, self.communication_point
+            ));
+        }
         for (u, k) in self.filter_input.iter().zip(&self.kinematics) {
             if k.clamp_angle(*u) != *u {
                 return Err(format!(
