@@ -73,12 +73,7 @@ fn a_state_with_a_lagging_sample_counter_fails_its_step_quickly() {
             s.time = 1e9;
             s.last_successful_time = 1e9;
         });
-        let mut s: fmi2FMUstate = null_mut();
-        assert_eq!(
-            fmi2DeSerializeFMUstate(c, bytes.as_ptr() as *const _, bytes.len(), &mut s),
-            OK
-        );
-        assert_eq!(fmi2SetFMUstate(c, s), OK);
+        let mut s = testing::restore::<Controller>(c, &bytes);
         // Without the check this call does not return for hours.
         assert_eq!(fmi2DoStep(c, 1e9, 1e-3, 1), ERROR);
         assert_eq!(fmi2FreeFMUstate(c, &mut s), OK);
@@ -101,10 +96,7 @@ fn a_gravity_too_weak_to_weigh_the_load_estimate_keeps_every_output_finite() {
                 m.params.arm.g = g;
                 m.load_estimate_mut().force = [30.0, -400.0];
             });
-            let mut s: fmi2FMUstate = null_mut();
-            let st = fmi2DeSerializeFMUstate(c, weak.as_ptr() as *const _, weak.len(), &mut s);
-            assert_eq!(st, OK, "g = {g:e}");
-            assert_eq!(fmi2SetFMUstate(c, s), OK);
+            let mut s = testing::restore::<Controller>(c, &weak);
             for k in 0..20 {
                 assert_eq!(fmi2DoStep(c, 0.02 + k as f64 * 1e-3, 1e-3, 1), OK);
                 let reals = testing::real_bits::<Controller>(c);

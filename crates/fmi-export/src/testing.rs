@@ -100,6 +100,19 @@ pub unsafe fn deserialize<M: CoSimModel>(c: fmi2Component, bytes: &[u8]) -> fmi2
     st
 }
 
+/// fmi2DeSerializeFMUstate of `bytes`, then fmi2SetFMUstate of the state made, each asserted
+/// fmi2OK: `c` goes on from it. The state is the caller's to free.
+///
+/// # Safety
+/// `c` is a live instance of `M`.
+pub unsafe fn restore<M: CoSimModel>(c: fmi2Component, bytes: &[u8]) -> fmi2FMUstate {
+    let mut s: fmi2FMUstate = null_mut();
+    let st = ffi::deserialize_fmu_state::<M>(c, bytes.as_ptr() as *const _, bytes.len(), &mut s);
+    assert_eq!(st, OK, "fmi2DeSerializeFMUstate");
+    assert_eq!(ffi::set_fmu_state::<M>(c, s), OK, "fmi2SetFMUstate");
+    s
+}
+
 /// The state's bytes after `edit` changed the decoded core, re-encoded with a correct
 /// header and checksum (as a fuzzer's fixed-up input is).
 pub fn edited_snapshot<M: CoSimModel>(bytes: &[u8], edit: impl FnOnce(&mut Core<M>)) -> Vec<u8> {

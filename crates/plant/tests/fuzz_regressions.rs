@@ -168,10 +168,7 @@ fn a_step_that_diverges_fails_instead_of_returning_infinite_outputs() {
             p.y[14] = -0.2488;
         });
         assert_eq!(deserialize(c, &limp), OK, "within every declared range");
-        let mut s: fmi2FMUstate = null_mut();
-        let st = fmi2DeSerializeFMUstate(c, limp.as_ptr() as *const _, limp.len(), &mut s);
-        assert_eq!(st, OK);
-        assert_eq!(fmi2SetFMUstate(c, s), OK);
+        let mut s = testing::restore::<Plant>(c, &limp);
         let mut t = 0.02;
         let mut failed = false;
         for _ in 0..50 {
@@ -227,10 +224,7 @@ fn work_counters_at_their_maximum_saturate() {
                 s.jacobians = u64::MAX;
                 s.factorizations = u64::MAX;
             });
-            let mut s: fmi2FMUstate = null_mut();
-            let st = fmi2DeSerializeFMUstate(c, full.as_ptr() as *const _, full.len(), &mut s);
-            assert_eq!(st, OK);
-            assert_eq!(fmi2SetFMUstate(c, s), OK);
+            let mut s = testing::restore::<Plant>(c, &full);
             for k in 0..20 {
                 let t = 0.02 + k as f64 * 1e-3;
                 assert_eq!(fmi2DoStep(c, t, 1e-3, 1), OK, "{method:?}, step {k}");
@@ -260,18 +254,14 @@ fn states_saved_before_initialisation_or_in_the_error_state_deserialize() {
         let in_error = testing::serialized_state::<Plant>(c);
         assert_eq!(deserialize(c, &in_error), OK, "saved in the error state");
         // Restored, the error state's rules hold: no step; Reset goes back to the start.
-        let mut s: fmi2FMUstate = null_mut();
-        let st = fmi2DeSerializeFMUstate(c, in_error.as_ptr() as *const _, in_error.len(), &mut s);
-        assert_eq!(st, OK);
-        assert_eq!(fmi2SetFMUstate(c, s), OK);
+        let mut s = testing::restore::<Plant>(c, &in_error);
         assert_eq!(fmi2DoStep(c, 0.0, 1e-3, 1), ERROR);
         // The state saved in initialization mode, restored, is refused at its exit again.
-        let st = fmi2DeSerializeFMUstate(c, in_init.as_ptr() as *const _, in_init.len(), &mut s);
-        assert_eq!(st, OK);
-        assert_eq!(fmi2SetFMUstate(c, s), OK);
+        let mut s_init = testing::restore::<Plant>(c, &in_init);
         assert_eq!(fmi2ExitInitializationMode(c), ERROR);
         assert_eq!(fmi2Reset(c), OK);
         assert_eq!(fmi2FreeFMUstate(c, &mut s), OK);
+        assert_eq!(fmi2FreeFMUstate(c, &mut s_init), OK);
         fmi2FreeInstance(c);
     }
 }
